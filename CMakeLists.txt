@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.22)
+project(tetherland VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TL_BENCH "Build the Google Benchmark targets" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(TL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+
+add_subdirectory(src/tl)
+add_subdirectory(apps/tetherland)
+
+enable_testing()
+add_subdirectory(tests)
+if(TL_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

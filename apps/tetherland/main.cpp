@@ -1,0 +1,129 @@
+// tetherland: command line.
+//   tetherland run [SCENARIO] [--out DIR]   run a built-in scenario or a YAML file
+//   tetherland scenarios [--show NAME]      list the built-ins, or print one's YAML
+// Exit status: 0 when the run was carried out (its status, ok or diverged, is in
+// summary.json), 2 on bad input (one line on stderr naming the file, key or line).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+
+#include <CLI/CLI.hpp>
+
+#include "tl/config/builtin_scenarios.h"
+#include "tl/config/scenario.h"
+#include "tl/sim/simulator.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+// Default output folder of a scenario argument: out/<built-in name or file stem>.
+std::string DefaultOutDir(const std::string& scenario_arg) {
+  return (fs::path("out") / fs::path(scenario_arg).stem()).string();
+}
+
+// Removes results of an earlier run, so a failed run leaves nothing that looks complete.
+void RemoveStaleResults(const std::string& dir) {
+  std::error_code ec;
+  fs::remove(fs::path(dir) / "summary.json", ec);
+  fs::remove(fs::path(dir) / "trajectory.csv", ec);
+}
+
+void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string& dir) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const tl::WindowMetrics& m = r.settled;
+  std::printf("scenario %s: %s (%s), %.3g s simulated in %.3g s (%.0fx real time)\n",
+              s.name.c_str(), r.ok ? "ok" : "diverged", r.reason.c_str(), r.sim_time_s,
+              r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0);
+  std::printf("  after %.3g s: |x-x_s| <= %.3f m, |y-y_s| <= %.3f m, |z-z_d| <= %.4f m\n",
+              s.settle_s, m.max_abs_x_rel_m, m.max_abs_y_rel_m, m.max_abs_z_err_m);
+  std::printf("  attitude error <= phi %.3f, theta %.3f, psi %.3f deg\n",
+              m.max_abs_att_err_rad[0] * kDeg, m.max_abs_att_err_rad[1] * kDeg,
+              m.max_abs_att_err_rad[2] * kDeg);
+  if (m.samples > 0) {
+    std::printf("  tension %.1f..%.1f N; HLC solves %lld, unmet %lld, max residual %.3g N m\n",
+                m.input_min[4], m.input_max[4], m.hlc_solves, m.hlc_failures, m.hlc_max_residual_Nm);
+  }
+  std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());
+}
+
+int Run(const std::string& scenario_arg, std::string out_dir) {
+  const bool out_given = !out_dir.empty();
+  if (!out_given) out_dir = DefaultOutDir(scenario_arg);
+  tl::Scenario s;
+  try {
+    s = tl::LoadScenario(scenario_arg);
+  } catch (const tl::ConfigError& e) {
+    RemoveStaleResults(out_dir);
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!out_given) out_dir = (fs::path("out") / s.name).string();
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  RemoveStaleResults(out_dir);
+  if (ec) {
+    std::fprintf(stderr, "error: %s: cannot create output folder: %s\n", out_dir.c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+  try {
+    tl::CsvTrajectoryWriter csv(out_dir);
+    tl::RunResult r = tl::Simulate(s, &csv);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!csv.Commit()) throw std::runtime_error(out_dir + "/trajectory.csv: write failed");
+    r.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!tl::WriteFileAtomically(out_dir + "/summary.json", tl::SummaryJson(s, r))) {
+      throw std::runtime_error(out_dir + "/summary.json: write failed");
+    }
+    PrintHuman(s, r, out_dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tetherland: tethered helicopter landing on a moving deck (simulator and autopilot)"};
+  app.require_subcommand(1);
+
+  std::string scenario = "paper", out_dir;
+  CLI::App* run = app.add_subcommand("run", "Run a scenario: a built-in name or a YAML file");
+  run->add_option("scenario", scenario, "built-in name or YAML file (default: paper)");
+  run->add_option("--out", out_dir, "output folder (default: out/<scenario>)");
+
+  std::string show;
+  CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
+  list->add_option("--show", show, "print the YAML of one built-in scenario");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  if (*list) {
+    for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {
+      if (show.empty()) {
+        const auto pos = b.yaml.find("description:");
+        const std::string desc = pos == std::string::npos ? "" : b.yaml.substr(pos + 12, b.yaml.find('\n', pos) - pos - 12);
+        std::printf("%-16s%s\n", b.name.c_str(), desc.c_str());
+      } else if (b.name == show) {
+        std::fputs(b.yaml.c_str(), stdout);
+        return 0;
+      }
+    }
+    if (!show.empty()) {
+      std::fprintf(stderr, "error: --show: '%s' is not a built-in scenario\n", show.c_str());
+      return kExitBadInput;
+    }
+    return 0;
+  }
+  return Run(scenario, out_dir);
+}

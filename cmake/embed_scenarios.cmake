@@ -1,0 +1,12 @@
+# Writes OUT: a C++ file holding each DIR/<name>.yaml of NAMES (comma-separated) as a string.
+string(REPLACE "," ";" NAMES "${NAMES}")
+set(body "// Generated from scenarios/*.yaml by cmake/embed_scenarios.cmake. Do not edit.\n")
+string(APPEND body "#include \"tl/config/builtin_scenarios.h\"\n\nnamespace tl {\n\n")
+string(APPEND body "const std::vector<BuiltinScenario>& BuiltinScenarios() {\n")
+string(APPEND body "  static const std::vector<BuiltinScenario> kAll = {\n")
+foreach(name ${NAMES})
+  file(READ ${DIR}/${name}.yaml text)
+  string(APPEND body "    {\"${name}\", R\"tlyaml(${text})tlyaml\"},\n")
+endforeach()
+string(APPEND body "  };\n  return kAll;\n}\n\n}  // namespace tl\n")
+file(WRITE ${OUT} "${body}")

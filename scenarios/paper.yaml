@@ -1,0 +1,18 @@
+# The paper's case (Oh et al., ICRA 2005, section IV) with the transient-aware HLC.
+name: paper
+description: " paper's deck motion, transient-aware HLC (tuned), 20 s from rest h_d above the anchor"
+sim:
+  duration_s: 20
+  dt_s: 0.01
+ship:
+  kind: paper          # heave 0.2 sin(pi t) m, roll and pitch 5 deg sin(pi t)
+controller:
+  hlc: transient_aware
+  dt_llc_s: 0.01
+  dt_hlc_s: 0.01
+  h_d_m: 2.0           # CoM 2 m above the anchor: cable 1.5 m with r_hc_m = [0, 0, 0.5]
+  tension_pref_N: 50
+output:
+  rate_hz: 50
+metrics:
+  settle_s: 4

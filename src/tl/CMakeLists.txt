@@ -1,0 +1,39 @@
+# One library per component. Data flows one way: common <- model <- {plant, control};
+# ship <- plant; control and estimation never link or include plant.
+add_library(tl_common common/rotation.cpp)
+target_include_directories(tl_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tl_common PUBLIC Eigen3::Eigen)
+
+add_library(tl_model model/helicopter_model.cpp)
+target_link_libraries(tl_model PUBLIC tl_common)
+
+add_library(tl_ship ship/deck_motion.cpp)
+target_link_libraries(tl_ship PUBLIC tl_common)
+
+add_library(tl_plant plant/plant.cpp)
+target_link_libraries(tl_plant PUBLIC tl_model tl_ship)
+
+add_library(tl_control control/llc.cpp control/hlc.cpp)
+target_link_libraries(tl_control PUBLIC tl_model)
+
+# Built-in scenarios: the YAML files under scenarios/ compiled into the program.
+set(TL_BUILTINS paper paper-literal)
+set(_builtin_src ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+set(_builtin_files)
+foreach(name ${TL_BUILTINS})
+  list(APPEND _builtin_files ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml)
+endforeach()
+string(REPLACE ";" "," _builtin_names "${TL_BUILTINS}")
+add_custom_command(
+  OUTPUT ${_builtin_src}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${_builtin_src} -DNAMES=${_builtin_names}
+          -DDIR=${PROJECT_SOURCE_DIR}/scenarios -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${_builtin_files} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding built-in scenarios")
+
+add_library(tl_config config/scenario.cpp config/yaml_reader.cpp config/inputs_csv.cpp ${_builtin_src})
+target_include_directories(tl_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tl_config PUBLIC tl_plant tl_control PRIVATE yaml-cpp)
+
+add_library(tl_sim sim/simulator.cpp sim/metrics.cpp sim/output.cpp)
+target_link_libraries(tl_sim PUBLIC tl_config tl_plant tl_control PRIVATE nlohmann_json::nlohmann_json)

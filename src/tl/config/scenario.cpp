@@ -1,0 +1,205 @@
+#include "tl/config/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tl/config/builtin_scenarios.h"
+
+namespace tl {
+
+namespace {
+
+// Ticks of dt_s in period_s; the period must be a whole multiple of dt_s.
+long long TicksOf(const YamlSection& sec, const char* key, double period_s, double dt_s) {
+  const double n = period_s / dt_s;
+  const double r = std::round(n);
+  if (r < 1.0 || std::abs(n - r) > 1e-9 * std::max(1.0, r)) {
+    std::ostringstream s;
+    s << "period " << period_s << " s is not a whole multiple of sim.dt_s = " << dt_s << " s";
+    sec.Fail(YAML::Node(), sec.KeyPath(key), s.str());
+  }
+  return static_cast<long long>(r);
+}
+
+void ReadHelicopter(YamlSection sec, HelicopterParams* p) {
+  for (const NamedParam& np : HelicopterParamTable()) {
+    const bool must_be_positive = np.name == "m" || np.name == "Ixx" || np.name == "Iyy" ||
+                                  np.name == "Izz" || np.name == "tau_f" || np.name == "tau_s";
+    sec.Number(np.name.data(), &(p->*np.member), must_be_positive ? Range::Positive() : Range::Any());
+  }
+  sec.Vector3("r_hc_m", &p->r_HC_H, Range::Closed(-10.0, 10.0));
+  sec.Finish();
+}
+
+void ReadShip(YamlSection sec, DeckMotionParams* ship) {
+  std::string kind = "paper";
+  sec.Choice("kind", &kind, {"static", "paper", "multisine"});
+  YamlSection ms = sec.Child("multisine");
+  if (kind == "multisine") {
+    ship->kind = DeckKind::kMultisine;
+    for (auto& t : ship->terms) t.clear();
+    for (int d = 0; d < kNumDeckDof; ++d) {
+      const YAML::Node list = ms.List(kDeckDofNames[d]);
+      for (size_t i = 0; i < list.size(); ++i) {
+        YamlSection term(list[i], ms.KeyPath(kDeckDofNames[d]) + "[" + std::to_string(i) + "]", &sec.file());
+        SineTerm st;
+        term.Number("amp", &st.amp, Range::Any());
+        term.Number("freq_hz", &st.freq_hz, Range::NonNegative());
+        term.Number("phase_rad", &st.phase_rad, Range::Any());
+        term.Finish();
+        ship->terms[d].push_back(st);
+      }
+    }
+  } else if (ms.Has("surge") || ms.Has("sway") || ms.Has("heave") || ms.Has("roll") ||
+             ms.Has("pitch") || ms.Has("yaw")) {
+    sec.Fail(YAML::Node(), sec.KeyPath("multisine"), "given, but ship.kind is '" + kind + "', not 'multisine'");
+  } else {
+    *ship = kind == "static" ? DeckMotionParams{DeckKind::kStatic, {}} : PaperDeckMotion();
+  }
+  ms.Finish();
+  sec.Finish();
+}
+
+void ReadController(YamlSection sec, Scenario* s) {
+  ControllerParams& c = s->controller;
+  std::string hlc = "transient_aware";
+  sec.Choice("hlc", &hlc, {"paper", "transient_aware"});
+  c.hlc.formulation = hlc == "paper" ? HlcFormulation::kPaper : HlcFormulation::kTransientAware;
+  sec.Number("dt_llc_s", &s->dt_llc_s, Range::Positive());
+  sec.Number("dt_hlc_s", &s->dt_hlc_s, Range::Positive());
+  sec.Number("h_d_m", &c.h_d_m, Range::Positive());
+  sec.Number("tension_pref_N", &c.hlc.tension_pref_N, Range::NonNegative());
+  sec.Number("max_setpoint_offset_m", &c.hlc.max_setpoint_offset_m, Range::NonNegative());
+  sec.Number("weight_setpoint", &c.hlc.weight_setpoint, Range::NonNegative());
+  sec.Number("weight_tension", &c.hlc.weight_tension, Range::NonNegative());
+  sec.Integer("max_iterations", &c.hlc.max_iterations, 1, 1000);
+  sec.Number("residual_tol_Nm", &c.hlc.residual_tol_Nm, Range::Positive());
+  YamlSection llc = sec.Child("llc");
+  llc.Vector3("kp_per_s2", &c.llc.kp_per_s2, Range::NonNegative());
+  llc.Vector3("kd_per_s", &c.llc.kd_per_s, Range::NonNegative());
+  llc.Finish();
+  YamlSection att = sec.Child("attitude");
+  att.Vector3("kp_per_s2", &c.hlc.kp_att_per_s2, Range::NonNegative());
+  att.Vector3("kd_per_s", &c.hlc.kd_att_per_s, Range::NonNegative());
+  att.Finish();
+  YamlSection lim = sec.Child("limits");
+  InputLimits& L = c.limits;
+  lim.Number("flap_max_rad", &L.flap_max_rad, Range::Positive());
+  lim.Number("dcol_min", &L.dcol_min);
+  lim.Number("dcol_max", &L.dcol_max);
+  lim.Number("dped_min", &L.dped_min);
+  lim.Number("dped_max", &L.dped_max);
+  lim.Number("tension_min_N", &L.tension_min_N, Range::NonNegative());
+  lim.Number("tension_max_N", &L.tension_max_N, Range::NonNegative());
+  if (L.dcol_min > L.dcol_max) lim.Fail(YAML::Node(), lim.KeyPath("dcol_min"), "must be <= dcol_max");
+  if (L.dped_min > L.dped_max) lim.Fail(YAML::Node(), lim.KeyPath("dped_min"), "must be <= dped_max");
+  if (L.tension_min_N > L.tension_max_N) lim.Fail(YAML::Node(), lim.KeyPath("tension_min_N"), "must be <= tension_max_N");
+  lim.Finish();
+  if (c.hlc.tension_pref_N < L.tension_min_N || c.hlc.tension_pref_N > L.tension_max_N) {
+    sec.Fail(YAML::Node(), sec.KeyPath("tension_pref_N"), "must lie within the tension limits");
+  }
+  sec.Finish();
+}
+
+}  // namespace
+
+Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
+                          const std::string& base_dir, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  Scenario s;
+  s.name = name;
+  s.source = file;
+  YamlSection top(root, "", &file);
+  top.String("name", &s.name);
+  std::string description;
+  top.String("description", &description);
+
+  // sim, initial, helicopter, ship, controller, open_loop, output, metrics.
+  YamlSection sim = top.Child("sim");
+  sim.Number("duration_s", &s.sim.duration_s, Range::Positive());
+  sim.Number("dt_s", &s.sim.dt_s, Range::Closed(1e-6, 1.0));
+  sim.Number("max_excursion_m", &s.sim.max_excursion_m, Range::Positive());
+  sim.Finish();
+
+  YamlSection init = top.Child("initial");
+  s.initial.position_given = init.Has("position_m");
+  init.Vector3("position_m", &s.initial.position_m);
+  init.Vector3("euler_rad", &s.initial.euler_rad, Range::Closed(-4.0, 4.0));
+  init.Vector3("velocity_body_mps", &s.initial.velocity_body_mps);
+  init.Vector3("rate_body_radps", &s.initial.rate_body_radps);
+  init.Number("r_fb", &s.initial.r_fb);
+  init.Finish();
+
+  ReadHelicopter(top.Child("helicopter"), &s.plant.heli);
+  ReadShip(top.Child("ship"), &s.ship);
+  ReadController(top.Child("controller"), &s);
+  s.controller.model = s.plant.heli;  // the autopilot's model: nominal = truth for now
+
+  YamlSection ol = top.Child("open_loop");
+  ol.String("inputs_csv", &s.open_loop_csv);
+  ol.Finish();
+  if (!s.open_loop_csv.empty()) {
+    std::filesystem::path p(s.open_loop_csv);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    s.open_loop_csv = p.string();
+    s.open_loop = LoadInputsCsv(s.open_loop_csv);
+  }
+
+  YamlSection out = top.Child("output");
+  out.Number("rate_hz", &s.output_rate_hz, Range::Positive());
+  out.Finish();
+  YamlSection met = top.Child("metrics");
+  met.Number("settle_s", &s.settle_s, Range::NonNegative());
+  met.Finish();
+  top.Finish();
+
+  // Integer schedule: every period a whole number of plant steps.
+  s.steps = static_cast<long long>(std::llround(s.sim.duration_s / s.sim.dt_s));
+  if (std::abs(s.steps * s.sim.dt_s - s.sim.duration_s) > 1e-9 * s.sim.duration_s) {
+    sim.Fail(YAML::Node(), "sim.duration_s", "must be a whole multiple of sim.dt_s");
+  }
+  YamlSection ctrl(YAML::Node(), "controller", &file);
+  s.llc_every = TicksOf(ctrl, "dt_llc_s", s.dt_llc_s, s.sim.dt_s);
+  s.hlc_every = TicksOf(ctrl, "dt_hlc_s", s.dt_hlc_s, s.sim.dt_s);
+  YamlSection outs(YAML::Node(), "output", &file);
+  s.output_every = TicksOf(outs, "rate_hz", 1.0 / s.output_rate_hz, s.sim.dt_s);
+  return s;
+}
+
+Scenario LoadScenario(const std::string& arg) {
+  for (const BuiltinScenario& b : BuiltinScenarios()) {
+    if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name);
+  }
+  const std::filesystem::path path(arg);
+  std::ifstream in(path);
+  if (!in) {
+    std::string names;
+    for (const BuiltinScenario& b : BuiltinScenarios()) names += (names.empty() ? "" : ", ") + b.name;
+    throw ConfigError(arg + ": no such scenario file, nor a built-in scenario (" + names + ")");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string());
+}
+
+StateVec InitialState(const Scenario& s) {
+  StateVec x = StateVec::Zero();
+  const DeckState deck0 = DeckAt(s.ship, 0.0);
+  x.segment<3>(idx::kPos) = s.initial.position_given
+                                ? s.initial.position_m
+                                : Vec3(deck0.p_NS_N - Vec3(0.0, 0.0, s.controller.h_d_m));
+  x.segment<3>(idx::kEuler) = s.initial.euler_rad;
+  x.segment<3>(idx::kVel) = s.initial.velocity_body_mps;
+  x.segment<3>(idx::kRate) = s.initial.rate_body_radps;
+  x[idx::kRfb] = s.initial.r_fb;
+  return x;
+}
+
+}  // namespace tl

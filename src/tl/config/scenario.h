@@ -1,0 +1,56 @@
+// A scenario: everything one run needs, loaded from YAML and validated once.
+// Keys are documented in README ("Scenario keys"); names are a contract.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tl/config/inputs_csv.h"
+#include "tl/config/yaml_reader.h"
+#include "tl/control/controller_types.h"
+#include "tl/plant/plant.h"
+#include "tl/ship/deck_motion.h"
+
+namespace tl {
+
+struct SimParams {
+  double duration_s = 20.0;
+  double dt_s = 0.01;              // plant integration step (RK4)
+  double max_excursion_m = 50.0;   // distance from the anchor that stops the run
+};
+
+struct InitialParams {
+  bool position_given = false;     // if not, h_d above the anchor at t = 0
+  Vec3 position_m = Vec3::Zero();
+  Vec3 euler_rad = Vec3::Zero();
+  Vec3 velocity_body_mps = Vec3::Zero();
+  Vec3 rate_body_radps = Vec3::Zero();
+  double r_fb = 0.0;
+};
+
+struct Scenario {
+  std::string name;         // built-in name or file stem
+  std::string source;       // file path or "builtin:<name>"
+  SimParams sim;
+  InitialParams initial;
+  PlantParams plant;
+  DeckMotionParams ship;
+  ControllerParams controller;
+  double dt_llc_s = 0.01, dt_hlc_s = 0.01;
+  std::string open_loop_csv;          // non-empty: open-loop run from this file
+  std::vector<InputSample> open_loop; // its rows
+  double output_rate_hz = 50.0;
+  double settle_s = 4.0;
+  // Integer tick counts derived from the periods (validated to divide exactly).
+  long long steps = 0, llc_every = 1, hlc_every = 1, output_every = 1;
+};
+
+// Parses YAML text; `file` names it in errors, `base_dir` resolves relative paths.
+Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
+                          const std::string& base_dir, const std::string& name);
+// A built-in name (see BuiltinScenarios) or a path to a YAML file.
+Scenario LoadScenario(const std::string& name_or_path);
+// The starting state (13-vector) of a scenario.
+StateVec InitialState(const Scenario& s);
+
+}  // namespace tl

@@ -1,0 +1,131 @@
+#include "tl/config/yaml_reader.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace tl {
+
+namespace {
+std::string Describe(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string RangeText(const Range& r) {
+  std::ostringstream s;
+  if (r.hi >= 1e300) {
+    s << (r.lo_open ? "> " : ">= ") << r.lo;
+  } else {
+    s << "in " << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
+  }
+  return s.str();
+}
+}  // namespace
+
+YamlSection::YamlSection(const YAML::Node& node, std::string path, const std::string* file)
+    : node_(node), path_(std::move(path)), file_(file) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) {
+    Fail(node_, path_, "expected a mapping of keys, got " + Describe(node_));
+  }
+}
+
+void YamlSection::Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+  std::string where = *file_;
+  if (at && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
+  throw ConfigError(where + ": " + (key.empty() ? "" : key + ": ") + what);
+}
+
+bool YamlSection::Has(const char* key) const { return node_.IsMap() && node_[key]; }
+
+double YamlSection::ToNumber(const YAML::Node& n, const std::string& key, Range r) const {
+  if (!n.IsScalar()) Fail(n, key, "expected a number, got " + Describe(n));
+  const std::string& s = n.Scalar();
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) {
+    Fail(n, key, "expected a number, got " + Describe(n));
+  }
+  const bool low = r.lo_open ? v <= r.lo : v < r.lo;
+  if (low || v > r.hi) Fail(n, key, "value " + s + " out of range: must be " + RangeText(r));
+  return v;
+}
+
+void YamlSection::Number(const char* key, double* out, Range range) {
+  known_.insert(key);
+  if (Has(key)) *out = ToNumber(node_[key], KeyPath(key), range);
+}
+
+void YamlSection::Integer(const char* key, int* out, int lo, int hi) {
+  known_.insert(key);
+  if (!Has(key)) return;
+  const double v = ToNumber(node_[key], KeyPath(key), Range::Closed(lo, hi));
+  if (v != std::floor(v)) Fail(node_[key], KeyPath(key), "expected a whole number, got " + Describe(node_[key]));
+  *out = static_cast<int>(v);
+}
+
+void YamlSection::Boolean(const char* key, bool* out) {
+  known_.insert(key);
+  if (!Has(key)) return;
+  const YAML::Node n = node_[key];
+  if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) {
+    *out = n.Scalar() == "true";
+  } else {
+    Fail(n, KeyPath(key), "expected true or false, got " + Describe(n));
+  }
+}
+
+void YamlSection::String(const char* key, std::string* out) {
+  known_.insert(key);
+  if (!Has(key)) return;
+  const YAML::Node n = node_[key];
+  if (!n.IsScalar()) Fail(n, KeyPath(key), "expected a string, got " + Describe(n));
+  *out = n.Scalar();
+}
+
+void YamlSection::Choice(const char* key, std::string* out, std::initializer_list<const char*> options) {
+  std::string v = *out;
+  String(key, &v);
+  std::string list;
+  for (const char* o : options) {
+    if (v == o) {
+      *out = v;
+      return;
+    }
+    list += (list.empty() ? "" : ", ") + std::string(o);
+  }
+  Fail(node_[key], KeyPath(key), "'" + v + "' is not one of: " + list);
+}
+
+void YamlSection::Vector3(const char* key, Vec3* out, Range range) {
+  known_.insert(key);
+  if (!Has(key)) return;
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence() || n.size() != 3) Fail(n, KeyPath(key), "expected a list of 3 numbers, got " + Describe(n));
+  for (int i = 0; i < 3; ++i) (*out)[i] = ToNumber(n[i], KeyPath(key), range);
+}
+
+YamlSection YamlSection::Child(const char* key) {
+  known_.insert(key);
+  return YamlSection(Has(key) ? node_[key] : YAML::Node(), KeyPath(key), file_);
+}
+
+YAML::Node YamlSection::List(const char* key) {
+  known_.insert(key);
+  if (!Has(key)) return YAML::Node();
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) Fail(n, KeyPath(key), "expected a list, got " + Describe(n));
+  return n;
+}
+
+void YamlSection::Finish() const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!known_.count(k)) Fail(kv.first, KeyPath(k), "unknown key");
+  }
+}
+
+}  // namespace tl

@@ -1,0 +1,72 @@
+// What the autopilot sees and what it is configured with. The controller never reads
+// the plant: it gets estimates of the helicopter and the deck and the measured cable.
+#pragma once
+
+#include "tl/common/types.h"
+#include "tl/model/helicopter_model.h"
+
+namespace tl {
+
+// Estimate of the helicopter's state (truth in truth mode, the estimator's otherwise).
+struct HelicopterEstimate {
+  Vec3 p_NH_N = Vec3::Zero();
+  Vec3 v_NH_N = Vec3::Zero();
+  Vec3 euler_rad = Vec3::Zero();
+  Vec3 w_NH_H = Vec3::Zero();
+  double r_fb = 0.0;  // yaw-damper state: the flight computer's own electronics
+};
+
+// Cable measurement at the helicopter end: elevation, azimuth (body axes, E12), length.
+struct CableMeasurement {
+  double alpha_rad = 0.0;
+  double beta_rad = 0.0;
+  double length_m = 0.0;
+};
+
+// Position reference for the LLC in N: set-point, its velocity and acceleration.
+struct PositionReference {
+  Vec3 p_N = Vec3::Zero();
+  Vec3 v_N = Vec3::Zero();
+  Vec3 a_N = Vec3::Zero();
+};
+
+// Actuator limits of the autopilot: a, b (rad), dcol and dped (Table I units), F (N).
+struct InputLimits {
+  double flap_max_rad = 0.25;    // |a|, |b| [decision]
+  double dcol_min = -2.5, dcol_max = 0.5;   // [decision] hover needs about -0.93 to -1.2
+  double dped_min = -0.5, dped_max = 0.5;   // [decision]
+  double tension_min_N = 10.0;   // keeps the cable taut [decision]
+  double tension_max_N = 300.0;  // winch limit [decision]
+};
+
+// LLC gains (E17): per-axis PD on position in N, as second-order systems.
+struct LlcParams {
+  Vec3 kp_per_s2{16.0, 16.0, 25.0};
+  Vec3 kd_per_s{8.0, 8.0, 10.0};
+};
+
+enum class HlcFormulation { kPaper, kTransientAware };
+
+// HLC parameters: attitude PD (E20), the E21 solve's bounds, preference and stopping.
+struct HlcParams {
+  HlcFormulation formulation = HlcFormulation::kTransientAware;
+  Vec3 kp_att_per_s2{100.0, 100.0, 100.0};
+  Vec3 kd_att_per_s{20.0, 20.0, 20.0};
+  double tension_pref_N = 50.0;        // preferred tension of the redundant solution set
+  double max_setpoint_offset_m = 2.0;  // |x_d - x|, |y_d - y| bound
+  double weight_setpoint = 1.0;        // preference: set-points at the deck anchor
+  double weight_tension = 1.0;         // preference: tension at tension_pref_N
+  int max_iterations = 20;
+  double residual_tol_Nm = 1e-6;       // a solve meeting the moment within this is 'met'
+};
+
+// Everything the autopilot is configured with, including its own model of the vehicle.
+struct ControllerParams {
+  HelicopterParams model;
+  InputLimits limits;
+  LlcParams llc;
+  HlcParams hlc;
+  double h_d_m = 2.0;  // commanded height of the CoM above the anchor [decision]
+};
+
+}  // namespace tl

@@ -1,0 +1,204 @@
+#include "tl/control/hlc.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tl/control/bounded_lsq.h"
+#include "tl/control/llc.h"
+
+namespace tl {
+
+namespace {
+
+using Vec4 = Eigen::Vector4d;
+
+// Scales of the unknowns (x_d m, y_d m, F N, dped) and of the moment residual (N m),
+// so the least-squares problem is well conditioned.
+const Vec4 kUnknownScale(1.0, 1.0, 100.0, 0.1);
+constexpr double kMomentScale_Nm = 10.0;
+constexpr double kMomentWeight = 1e6;     // penalty on the moment against the preference
+constexpr double kDpedWeight = 1e-6;      // makes dped's preference (stay put) well posed
+constexpr double kStepTol = 1e-12;        // scaled step size that ends Gauss-Newton
+
+// Everything the moment model needs at one HLC update, computed once.
+struct MomentContext {
+  const HelicopterParams* model;
+  const LlcParams* llc;
+  HlcFormulation formulation;
+  Mat3 R_NH;
+  Vec3 v_B, w_B;
+  double r_fb;
+  Vec3 l_B;            // measured cable direction (transient-aware)
+  Vec3 p_NS_N;         // deck anchor (paper: cable direction at the set-point)
+  HelicopterEstimate est;  // for the LLC law (transient-aware)
+  PositionReference ref;   // z reference; x, y replaced by the unknowns
+};
+
+// The moment the LLC and the cable will produce for unknowns u = (x_d, y_d, F, dped).
+Vec3 ModelMoment(const MomentContext& c, const Vec4& u) {
+  const HelicopterParams& m = *c.model;
+  const double F = u[2], dped = u[3];
+  Vec3 l_B = c.l_B;
+  Vec3 v_N;
+  if (c.formulation == HlcFormulation::kTransientAware) {
+    PositionReference ref = c.ref;
+    ref.p_N.head<2>() = u.head<2>();
+    v_N = LlcAcceleration(*c.llc, c.est, ref);
+  } else {
+    // E18: at the set-point, settled: cable direction from (x_d, y_d, z_d), v1 = v2 = 0.
+    const Vec3 p_d(u[0], u[1], c.ref.p_N[2]);
+    const Vec3 d_N = c.p_NS_N - (p_d + c.R_NH * m.r_HC_H);
+    l_B = c.R_NH.transpose() * d_N.normalized();
+    v_N = Vec3(0.0, 0.0, c.ref.a_N[2]);
+  }
+  const Vec3 abc = LlcInversion(m, c.R_NH, c.v_B, c.w_B, dped, F, l_B, v_N);
+  return AeroMoment(m, c.v_B, c.w_B, c.r_fb) + MomentInputMatrix(m) * abc +
+         Vec3(0.0, 0.0, m.Izz * m.Nped * dped) + m.r_HC_H.cross(F * l_B);
+}
+
+}  // namespace
+
+const char* ToString(HlcStatus s) {
+  switch (s) {
+    case HlcStatus::kMet: return "met";
+    case HlcStatus::kUnmet: return "unmet";
+    case HlcStatus::kNotConverged: return "not converged";
+    case HlcStatus::kInvalidInput: return "invalid input";
+  }
+  return "unknown";
+}
+
+Vec3 RequiredMoment(const HelicopterParams& m, const HlcParams& hlc,
+                    const HelicopterEstimate& est, const DeckState& deck) {
+  const Vec3& e = est.euler_rad;
+  const Vec3& w = est.w_NH_H;
+  const Vec3 e_dot = EulerRateMatrix(e) * w;
+  // E20: attitude PD about the deck's attitude, yaw error wrapped.
+  Vec3 err = e - deck.euler_rad;
+  err[2] = WrapAngle(err[2]);
+  const Vec3 acc = deck.euler_acc_radps2 - hlc.kd_att_per_s.cwiseProduct(e_dot - deck.euler_rate_radps) -
+                   hlc.kp_att_per_s2.cwiseProduct(err);
+  // E19: body angular acceleration and the Euler equation's moment.
+  const Vec3 w_dot = EulerRateMatrixInverse(e) * (acc - EulerRateMatrixDot(e, e_dot) * w);
+  const Vec3 I(m.Ixx, m.Iyy, m.Izz);
+  return I.cwiseProduct(w_dot) + w.cross(I.cwiseProduct(w));
+}
+
+HigherLevelController::HigherLevelController(const ControllerParams& params) : params_(params) {
+  const InputLimits& L = params.limits;
+  const HlcParams& h = params.hlc;
+  if (!(L.tension_min_N >= 0.0 && L.tension_min_N <= L.tension_max_N)) {
+    throw std::invalid_argument("HLC: need 0 <= tension_min_N <= tension_max_N");
+  }
+  if (!(L.dped_min <= L.dped_max)) throw std::invalid_argument("HLC: need dped_min <= dped_max");
+  if (!(h.max_setpoint_offset_m >= 0.0)) throw std::invalid_argument("HLC: max_setpoint_offset_m must be >= 0");
+  if (!(h.weight_setpoint >= 0.0 && h.weight_tension >= 0.0)) throw std::invalid_argument("HLC: weights must be >= 0");
+  if (h.max_iterations < 1) throw std::invalid_argument("HLC: max_iterations must be >= 1");
+}
+
+void HigherLevelController::Reset(const HelicopterEstimate& est, const DeckState& deck) {
+  warm_ = Vec4(deck.p_NS_N[0], deck.p_NS_N[1], params_.hlc.tension_pref_N, 0.0);
+  (void)est;
+}
+
+bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckState& deck,
+                                   const CableMeasurement& cable) {
+  const HelicopterParams& m = params_.model;
+  const HlcParams& h = params_.hlc;
+  const InputLimits& L = params_.limits;
+  out_.status = HlcStatus::kInvalidInput;
+  if (!est.p_NH_N.allFinite() || !est.v_NH_N.allFinite() || !est.euler_rad.allFinite() ||
+      !est.w_NH_H.allFinite() || !std::isfinite(cable.alpha_rad) || !std::isfinite(cable.beta_rad) ||
+      std::abs(std::cos(est.euler_rad[1])) < 1e-6) {
+    return false;
+  }
+
+  // Context of the moment model at this update.
+  MomentContext c;
+  c.model = &m;
+  c.llc = &params_.llc;
+  c.formulation = h.formulation;
+  c.R_NH = RotationFromEuler(est.euler_rad);
+  c.w_B = est.w_NH_H;
+  c.r_fb = est.r_fb;
+  c.l_B = UnitFromAngles(cable.alpha_rad, cable.beta_rad);
+  c.p_NS_N = deck.p_NS_N;
+  c.est = est;
+  c.ref.p_N = Vec3(est.p_NH_N[0], est.p_NH_N[1], deck.p_NS_N[2] - params_.h_d_m);
+  c.ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2]);
+  c.ref.a_N = Vec3(0.0, 0.0, deck.a_NS_N[2]);
+  c.v_B = h.formulation == HlcFormulation::kPaper
+              ? Vec3(c.R_NH.transpose() * Vec3(0.0, 0.0, deck.v_NS_N[2]))  // E18: settled
+              : Vec3(c.R_NH.transpose() * est.v_NH_N);
+  const Vec3 tau_req = RequiredMoment(m, h, est, deck);
+
+  // Bounds: set-points within the offset of the helicopter, tension and pedal limits.
+  const double off = h.max_setpoint_offset_m;
+  const Vec4 lo(est.p_NH_N[0] - off, est.p_NH_N[1] - off, L.tension_min_N, L.dped_min);
+  const Vec4 hi(est.p_NH_N[0] + off, est.p_NH_N[1] + off, L.tension_max_N, L.dped_max);
+  const Vec4 pref(deck.p_NS_N[0], deck.p_NS_N[1], h.tension_pref_N, warm_[3]);
+  const Vec4 wsqrt(std::sqrt(h.weight_setpoint), std::sqrt(h.weight_setpoint),
+                   std::sqrt(h.weight_tension), std::sqrt(kDpedWeight));
+
+  // Gauss-Newton in scaled unknowns y = u / scale; the moment target is shifted by the
+  // residual left each iteration, so a reachable moment is met exactly.
+  Vec4 u = warm_.cwiseMax(lo).cwiseMin(hi);
+  Vec3 shift = Vec3::Zero();
+  Vec3 r = (ModelMoment(c, u) - tau_req) / kMomentScale_Nm;
+  const double sq_rho = std::sqrt(kMomentWeight);
+  out_.status = HlcStatus::kNotConverged;
+  int it = 0;
+  for (it = 1; it <= h.max_iterations; ++it) {
+    // Central-difference Jacobian of the scaled moment in the scaled unknowns.
+    Eigen::Matrix<double, 3, 4> Jm;
+    for (int i = 0; i < 4; ++i) {
+      const double hstep = 1e-5 * kUnknownScale[i];
+      Vec4 up = u, um = u;
+      up[i] += hstep;
+      um[i] -= hstep;
+      Jm.col(i) = (ModelMoment(c, up) - ModelMoment(c, um)) / (2e-5 * kMomentScale_Nm);
+    }
+    // Stacked problem in the step dy: moment rows, then preference rows.
+    Eigen::Matrix<double, 7, 4> A;
+    Eigen::Matrix<double, 7, 1> b;
+    A.topRows<3>() = sq_rho * Jm;
+    b.head<3>() = -sq_rho * (r - shift);
+    A.bottomRows<4>() = wsqrt.asDiagonal();
+    b.tail<4>() = -wsqrt.cwiseProduct((u - pref).cwiseQuotient(kUnknownScale));
+    const Vec4 ylo = (lo - u).cwiseQuotient(kUnknownScale);
+    const Vec4 yhi = (hi - u).cwiseQuotient(kUnknownScale);
+    Vec4 dy = Vec4::Zero();
+    SolveBoxLsq<7, 4>(A, b, ylo, yhi, &dy);
+    u = (u + dy.cwiseProduct(kUnknownScale)).cwiseMax(lo).cwiseMin(hi);
+    r = (ModelMoment(c, u) - tau_req) / kMomentScale_Nm;
+    const double res_Nm = kMomentScale_Nm * r.norm();
+    if (res_Nm <= h.residual_tol_Nm && dy.norm() < 1e-6) {
+      out_.status = HlcStatus::kMet;
+      break;
+    }
+    if (dy.norm() < kStepTol) {
+      out_.status = res_Nm <= h.residual_tol_Nm ? HlcStatus::kMet : HlcStatus::kUnmet;
+      break;
+    }
+    shift -= r;
+  }
+
+  // Publish the solution; it is the next warm start.
+  if (!u.allFinite()) {
+    out_.status = HlcStatus::kInvalidInput;
+    return false;
+  }
+  warm_ = u;
+  out_.x_d_m = u[0];
+  out_.y_d_m = u[1];
+  out_.z_d_m = c.ref.p_N[2];
+  out_.tension_N = u[2];
+  out_.dped = u[3];
+  out_.tau_req_B = tau_req;
+  out_.residual_Nm = kMomentScale_Nm * r.norm();
+  out_.iterations = std::min(it, h.max_iterations);
+  for (int i = 0; i < 4; ++i) out_.at_bound[i] = u[i] <= lo[i] || u[i] >= hi[i];
+  return true;
+}
+
+}  // namespace tl

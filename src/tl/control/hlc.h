@@ -1,0 +1,56 @@
+// Higher-level controller (E18-E22): makes the attitude track the deck by choosing the
+// set-points x_d, y_d, the tension F and the pedal dped so that the moment the LLC will
+// produce equals the moment of the attitude law (E19, E20).
+//
+// Two formulations (MODEL.md section 9):
+//  - kPaper: E18-E22 as written. The moment model assumes the fast loop has settled
+//    (x = x_d, x_dot = y_dot = 0, v1 = v2 = 0, z = z_d), so x_d, y_d act only through
+//    the cable direction at (x_d, y_d, z_d): a nonlinear solve.
+//  - kTransientAware: the moment model is the LLC law itself at the current state and
+//    measured cable direction, so (x_d, y_d) act through v1, v2 at once: solving it is an
+//    exact attitude feedback linearisation through (x_d, y_d, F, dped).
+// The solve is a bounded least-squares problem (Gauss-Newton over SolveBoxLsq) with the
+// moment as a hard target (penalty with a shifted target, so a reachable moment is met
+// exactly) and a soft preference that picks one point of the redundant solution set:
+// set-points at the deck anchor, tension at tension_pref_N. Warm-started.
+#pragma once
+
+#include "tl/control/controller_types.h"
+
+namespace tl {
+
+enum class HlcStatus { kMet, kUnmet, kNotConverged, kInvalidInput };
+const char* ToString(HlcStatus s);
+
+struct HlcOutput {
+  double x_d_m = 0.0, y_d_m = 0.0, z_d_m = 0.0;
+  double tension_N = 0.0;
+  double dped = 0.0;
+  Vec3 tau_req_B = Vec3::Zero();  // required moment (N m)
+  double residual_Nm = 0.0;       // |moment model - required| at the solution
+  int iterations = 0;
+  HlcStatus status = HlcStatus::kInvalidInput;
+  bool at_bound[4] = {false, false, false, false};  // x_d, y_d, F, dped at a limit
+};
+
+class HigherLevelController {
+ public:
+  // Throws std::invalid_argument on inconsistent limits or weights.
+  explicit HigherLevelController(const ControllerParams& params);
+  // Resets the warm start to the hover solution over the deck anchor.
+  void Reset(const HelicopterEstimate& est, const DeckState& deck);
+  // One solve. Returns whether the output is usable (finite, inputs valid).
+  bool Update(const HelicopterEstimate& est, const DeckState& deck, const CableMeasurement& cable);
+  const HlcOutput& output() const { return out_; }
+
+ private:
+  ControllerParams params_;
+  HlcOutput out_;
+  Eigen::Vector4d warm_ = Eigen::Vector4d::Zero();
+};
+
+// Required body moment (N m) of the attitude law E19-E20 for the deck's attitude.
+Vec3 RequiredMoment(const HelicopterParams& model, const HlcParams& hlc,
+                    const HelicopterEstimate& est, const DeckState& deck);
+
+}  // namespace tl

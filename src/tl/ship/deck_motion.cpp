@@ -1,0 +1,42 @@
+#include "tl/ship/deck_motion.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace tl {
+
+DeckMotionParams PaperDeckMotion() {
+  DeckMotionParams p;
+  p.kind = DeckKind::kPaper;
+  const double deg5 = 5.0 * std::numbers::pi / 180.0;
+  p.terms[kHeave] = {{0.2, 0.5, 0.0}};
+  p.terms[kRoll] = {{deg5, 0.5, 0.0}};
+  p.terms[kPitch] = {{deg5, 0.5, 0.0}};
+  return p;
+}
+
+DeckState DeckAt(const DeckMotionParams& params, double t) {
+  DeckState d;
+  if (params.kind == DeckKind::kStatic) return d;
+  // Sum each degree of freedom's sines with their exact first and second derivatives.
+  double q[kNumDeckDof] = {}, qd[kNumDeckDof] = {}, qdd[kNumDeckDof] = {};
+  for (int k = 0; k < kNumDeckDof; ++k) {
+    for (const SineTerm& s : params.terms[k]) {
+      const double w = 2.0 * std::numbers::pi * s.freq_hz;
+      const double arg = w * t + s.phase_rad;
+      const double sn = std::sin(arg), cs = std::cos(arg);
+      q[k] += s.amp * sn;
+      qd[k] += s.amp * w * cs;
+      qdd[k] -= s.amp * w * w * sn;
+    }
+  }
+  d.p_NS_N = {q[kSurge], q[kSway], q[kHeave]};
+  d.v_NS_N = {qd[kSurge], qd[kSway], qd[kHeave]};
+  d.a_NS_N = {qdd[kSurge], qdd[kSway], qdd[kHeave]};
+  d.euler_rad = {q[kRoll], q[kPitch], q[kYaw]};
+  d.euler_rate_radps = {qd[kRoll], qd[kPitch], qd[kYaw]};
+  d.euler_acc_radps2 = {qdd[kRoll], qdd[kPitch], qdd[kYaw]};
+  return d;
+}
+
+}  // namespace tl

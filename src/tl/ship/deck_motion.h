@@ -1,0 +1,41 @@
+// Deck motion models (MODEL.md section 5): the pose of the deck frame S, with exact
+// rates and accelerations, as a pure function of time.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "tl/common/types.h"
+
+namespace tl {
+
+// One term A sin(2 pi f t + phase) of a degree of freedom.
+struct SineTerm {
+  double amp = 0.0;       // m for surge/sway/heave, rad for roll/pitch/yaw
+  double freq_hz = 0.0;
+  double phase_rad = 0.0;
+};
+
+enum class DeckKind { kStatic, kPaper, kMultisine };
+
+// Degrees of freedom in the order of the multisine terms.
+enum DeckDof { kSurge = 0, kSway, kHeave, kRoll, kPitch, kYaw, kNumDeckDof };
+inline constexpr std::array<const char*, kNumDeckDof> kDeckDofNames = {
+    "surge", "sway", "heave", "roll", "pitch", "yaw"};
+
+// static: anchor fixed at the origin of N, deck level.
+// paper: heave 0.2 sin(pi t) m, roll and pitch 5 deg sin(pi t), yaw 0 (section IV).
+// multisine: per degree of freedom a sum of SineTerm; surge/sway/heave move the anchor
+// along N's axes, roll/pitch/yaw are the deck's ZYX Euler angles.
+struct DeckMotionParams {
+  DeckKind kind = DeckKind::kPaper;
+  std::array<std::vector<SineTerm>, kNumDeckDof> terms;
+};
+
+// The paper's deck motion as multisine terms (used for kind paper).
+DeckMotionParams PaperDeckMotion();
+
+// Deck pose, velocity and acceleration at time t_s. Pure; allocates nothing.
+DeckState DeckAt(const DeckMotionParams& params, double t_s);
+
+}  // namespace tl

@@ -1,0 +1,39 @@
+// Run metrics over a time window: tracking errors against the deck, input ranges,
+// HLC solve statistics, saturation and clamp counts.
+#pragma once
+
+#include <array>
+#include <limits>
+
+#include "tl/common/types.h"
+
+namespace tl {
+
+inline constexpr std::array<const char*, 5> kInputNames = {"a", "b", "dcol", "dped", "F"};
+// Saturation counters: the five inputs, then the HLC's set-point offset bound.
+inline constexpr std::array<const char*, 6> kSaturationNames = {"a", "b", "dcol", "dped", "F",
+                                                                "setpoint_offset"};
+
+struct WindowMetrics {
+  long long samples = 0;
+  double max_abs_x_rel_m = 0.0, max_abs_y_rel_m = 0.0, max_abs_z_err_m = 0.0;
+  Vec3 max_abs_att_err_rad = Vec3::Zero();
+  std::array<double, 5> input_min, input_max;
+  long long hlc_solves = 0, hlc_failures = 0;
+  double hlc_max_residual_Nm = 0.0;
+  int hlc_max_iterations = 0;
+  std::array<long long, 6> saturations{};
+  long long negative_tension_clamps = 0;
+
+  WindowMetrics() {
+    input_min.fill(std::numeric_limits<double>::infinity());
+    input_max.fill(-std::numeric_limits<double>::infinity());
+  }
+  // One plant tick: helicopter state against the deck and the height reference.
+  void AddTick(const Vec3& p_NH_N, const Vec3& euler_rad, const DeckState& deck, double z_ref_m,
+               const Inputs& u);
+  // One HLC solve and whether it met the required moment.
+  void AddSolve(bool met, double residual_Nm, int iterations);
+};
+
+}  // namespace tl

@@ -1,0 +1,57 @@
+// Run outputs: trajectory.csv rows (SI units, radians, frames of MODEL.md) and
+// summary.json. Files are written under a temporary name and renamed into place when
+// complete, so a run cut off never leaves a file that looks finished.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tl/common/types.h"
+
+namespace tl {
+
+// One logged sample. NaN marks "not applicable in this mode" (set-points in open loop).
+struct LogRow {
+  double t_s;
+  StateVec x;
+  Inputs u;
+  Vec3 p_d_N;          // x_d, y_d, z_d
+  DeckState deck;
+  double hlc_residual_Nm;
+};
+
+// Receives the logged rows of a run.
+class TrajectorySink {
+ public:
+  virtual ~TrajectorySink() = default;
+  virtual void Add(const LogRow& row) = 0;
+};
+
+// Keeps rows in memory (tests, benchmarks, analysis).
+class MemorySink : public TrajectorySink {
+ public:
+  void Add(const LogRow& row) override { rows.push_back(row); }
+  std::vector<LogRow> rows;
+};
+
+// trajectory.csv with the contract's columns.
+class CsvTrajectoryWriter : public TrajectorySink {
+ public:
+  // Opens DIR/trajectory.csv.partial; throws std::runtime_error if it cannot.
+  explicit CsvTrajectoryWriter(const std::string& dir);
+  ~CsvTrajectoryWriter() override;
+  void Add(const LogRow& row) override;
+  // Flushes and renames to trajectory.csv; false on an I/O error.
+  bool Commit();
+
+ private:
+  std::string final_path_, tmp_path_;
+  std::FILE* f_ = nullptr;
+  std::string buf_;
+};
+
+// Writes text to path atomically (temporary file, then rename); false on error.
+bool WriteFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace tl

@@ -1,0 +1,34 @@
+// The closed loop (or the open-loop replay) of one scenario on integer ticks:
+// at each tick, in this order: deck pose, measurement, HLC (every hlc_every ticks),
+// LLC (every llc_every ticks), log (every output_every ticks), metrics, RK4 step.
+// Inputs are held between updates (zero-order hold).
+#pragma once
+
+#include <string>
+
+#include "tl/config/scenario.h"
+#include "tl/sim/metrics.h"
+#include "tl/sim/output.h"
+
+namespace tl {
+
+struct RunResult {
+  bool ok = true;                 // false: the run diverged (see reason)
+  std::string reason;             // why it stopped, or "completed"
+  double sim_time_s = 0.0;        // simulated time reached
+  double wall_time_s = 0.0;       // loop plus trajectory writing
+  long long steps = 0;
+  WindowMetrics settled;          // over t >= settle_s
+  WindowMetrics whole;            // over the whole run
+  StateVec final_state = StateVec::Zero();
+};
+
+// Runs s, sending logged rows to sink (may be null). Never throws for numerical trouble:
+// a non-finite state, |theta| within 5 deg of 90 deg, an excursion beyond
+// sim.max_excursion_m, or an unusable controller output ends the run with ok = false.
+RunResult Simulate(const Scenario& s, TrajectorySink* sink);
+
+// summary.json text of a run (keys are a contract; see README).
+std::string SummaryJson(const Scenario& s, const RunResult& r);
+
+}  // namespace tl
