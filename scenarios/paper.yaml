@@ -11,7 +11,13 @@ controller:
   dt_llc_s: 0.01
   dt_hlc_s: 0.01
   h_d_m: 2.0           # CoM 2 m above the anchor: cable 1.5 m with r_hc_m = [0, 0, 0.5]
-  tension_pref_N: 50
+  tension_pref_N: 50    # preferred point of E21's redundant solution set...
+  weight_tension: 0.003 # ...held loosely, so the tension is free to hold x, y over the deck
+  weight_x_d: 1
+  weight_y_d: 1
+  attitude:             # E20 gains: omega_n = 3 rad/s, critically damped
+    kp_per_s2: [9, 9, 9]
+    kd_per_s: [6, 6, 6]
 output:
   rate_hz: 50
 metrics:

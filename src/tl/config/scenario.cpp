@@ -72,7 +72,8 @@ void ReadController(YamlSection sec, Scenario* s) {
   sec.Number("h_d_m", &c.h_d_m, Range::Positive());
   sec.Number("tension_pref_N", &c.hlc.tension_pref_N, Range::NonNegative());
   sec.Number("max_setpoint_offset_m", &c.hlc.max_setpoint_offset_m, Range::NonNegative());
-  sec.Number("weight_setpoint", &c.hlc.weight_setpoint, Range::NonNegative());
+  sec.Number("weight_x_d", &c.hlc.weight_x_d, Range::NonNegative());
+  sec.Number("weight_y_d", &c.hlc.weight_y_d, Range::NonNegative());
   sec.Number("weight_tension", &c.hlc.weight_tension, Range::NonNegative());
   sec.Integer("max_iterations", &c.hlc.max_iterations, 1, 1000);
   sec.Number("residual_tol_Nm", &c.hlc.residual_tol_Nm, Range::Positive());

@@ -54,8 +54,9 @@ struct HlcParams {
   Vec3 kd_att_per_s{20.0, 20.0, 20.0};
   double tension_pref_N = 50.0;        // preferred tension of the redundant solution set
   double max_setpoint_offset_m = 2.0;  // |x_d - x|, |y_d - y| bound
-  double weight_setpoint = 1.0;        // preference: set-points at the deck anchor
-  double weight_tension = 1.0;         // preference: tension at tension_pref_N
+  double weight_x_d = 1.0;             // preference: x_d at the deck anchor (per m^2)
+  double weight_y_d = 1.0;             // preference: y_d at the deck anchor (per m^2)
+  double weight_tension = 1.0;         // preference: tension at tension_pref_N (per (100 N)^2)
   int max_iterations = 20;
   double residual_tol_Nm = 1e-6;       // a solve meeting the moment within this is 'met'
 };

@@ -92,7 +92,7 @@ HigherLevelController::HigherLevelController(const ControllerParams& params) : p
   }
   if (!(L.dped_min <= L.dped_max)) throw std::invalid_argument("HLC: need dped_min <= dped_max");
   if (!(h.max_setpoint_offset_m >= 0.0)) throw std::invalid_argument("HLC: max_setpoint_offset_m must be >= 0");
-  if (!(h.weight_setpoint >= 0.0 && h.weight_tension >= 0.0)) throw std::invalid_argument("HLC: weights must be >= 0");
+  if (!(h.weight_x_d >= 0.0 && h.weight_y_d >= 0.0 && h.weight_tension >= 0.0)) throw std::invalid_argument("HLC: weights must be >= 0");
   if (h.max_iterations < 1) throw std::invalid_argument("HLC: max_iterations must be >= 1");
 }
 
@@ -137,7 +137,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   const Vec4 lo(est.p_NH_N[0] - off, est.p_NH_N[1] - off, L.tension_min_N, L.dped_min);
   const Vec4 hi(est.p_NH_N[0] + off, est.p_NH_N[1] + off, L.tension_max_N, L.dped_max);
   const Vec4 pref(deck.p_NS_N[0], deck.p_NS_N[1], h.tension_pref_N, warm_[3]);
-  const Vec4 wsqrt(std::sqrt(h.weight_setpoint), std::sqrt(h.weight_setpoint),
+  const Vec4 wsqrt(std::sqrt(h.weight_x_d), std::sqrt(h.weight_y_d),
                    std::sqrt(h.weight_tension), std::sqrt(kDpedWeight));
 
   // Gauss-Newton in scaled unknowns y = u / scale; the moment target is shifted by the
