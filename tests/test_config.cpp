@@ -1,0 +1,550 @@
+// Scenario loader: valid scenarios land in the struct, every kind of bad input throws one
+// ConfigError line naming the file, the line (where the loader has one), the dotted key and
+// the problem.
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tl/config/builtin_scenarios.h"
+#include "tl/config/inputs_csv.h"
+#include "tl/config/scenario.h"
+#include "tl/config/yaml_reader.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFile = "scen.yaml";
+
+// A fresh, empty folder under the system temp folder, removed at destruction.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "tl_test_config_XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  std::string Write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+bool Contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
+
+// True when `key` occurs in msg as a whole dotted key: not as a prefix of a longer key
+// (sim.dt inside sim.dt_s) nor as the tail of one (dt_s inside sim.dt_s).
+bool NamesKey(const std::string& msg, const std::string& key) {
+  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '['; };
+  for (size_t pos = msg.find(key); pos != std::string::npos; pos = msg.find(key, pos + 1)) {
+    const bool left_ok = pos == 0 || !ident(msg[pos - 1]);
+    const size_t end = pos + key.size();
+    const bool right_ok = end == msg.size() || !ident(msg[end]);
+    if (left_ok && right_ok) return true;
+  }
+  return false;
+}
+
+// The ConfigError message of loading yaml as kFile (base_dir for relative CSV paths), or
+// "" with a test failure when it loads.
+std::string LoadError(const std::string& yaml, const std::string& base_dir = "") {
+  try {
+    tl::LoadScenarioText(yaml, kFile, base_dir, "t");
+  } catch (const tl::ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError for:\n" << yaml;
+  return "";
+}
+
+// Checks the message: one line; names the file, at `line` when line > 0 ("file:line:"),
+// the dotted key (when given), and contains `problem`.
+void ExpectMessage(const std::string& msg, const std::string& file, int line,
+                   const std::string& key, const std::string& problem) {
+  SCOPED_TRACE("message: " + msg);
+  if (msg.empty()) return;  // LoadError has reported that nothing was thrown
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << "message must be one line";
+  EXPECT_TRUE(Contains(msg, file)) << "must name the file " << file;
+  if (line > 0) {
+    EXPECT_TRUE(Contains(msg, file + ":" + std::to_string(line) + ":")) << "must name line " << line;
+  }
+  if (!key.empty()) {
+    EXPECT_TRUE(NamesKey(msg, key)) << "must name the key " << key;
+  }
+  EXPECT_TRUE(Contains(msg, problem)) << "must say '" << problem << "'";
+}
+
+void ExpectBad(const std::string& yaml, int line, const std::string& key, const std::string& problem) {
+  SCOPED_TRACE("yaml:\n" + yaml);
+  ExpectMessage(LoadError(yaml), kFile, line, key, problem);
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+constexpr const char* kCsvHeader = "t,a,b,dcol,dped,F\n";
+
+}  // namespace
+
+// ---------------------------------------------------------------- valid scenarios
+
+TEST(Builtins, PaperAndPaperLiteralExistAndMatchTheScenarioFiles) {
+  bool paper = false, literal = false;
+  for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {
+    if (b.name == "paper") paper = true;
+    if (b.name == "paper-literal") literal = true;
+    const fs::path file = fs::path(TL_SOURCE_DIR) / "scenarios" / (b.name + ".yaml");
+    ASSERT_TRUE(fs::exists(file)) << file;
+    EXPECT_EQ(b.yaml, ReadFile(file)) << "built-in " << b.name << " differs from " << file;
+  }
+  EXPECT_TRUE(paper);
+  EXPECT_TRUE(literal);
+}
+
+TEST(Builtins, PaperLoads) {
+  const tl::Scenario s = tl::LoadScenario("paper");
+  EXPECT_EQ(s.name, "paper");
+  EXPECT_EQ(s.source, "builtin:paper");
+  EXPECT_DOUBLE_EQ(s.sim.duration_s, 20.0);
+  EXPECT_DOUBLE_EQ(s.sim.dt_s, 0.01);
+  EXPECT_EQ(s.steps, 2000);
+  EXPECT_EQ(s.llc_every, 1);
+  EXPECT_EQ(s.hlc_every, 1);
+  EXPECT_EQ(s.output_every, 2);  // 50 Hz at 100 Hz
+  EXPECT_EQ(s.ship.kind, tl::DeckKind::kPaper);
+  EXPECT_EQ(s.controller.hlc.formulation, tl::HlcFormulation::kTransientAware);
+  EXPECT_DOUBLE_EQ(s.controller.h_d_m, 2.0);
+  EXPECT_DOUBLE_EQ(s.settle_s, 4.0);
+  EXPECT_TRUE(s.open_loop.empty());
+  EXPECT_TRUE(s.open_loop_csv.empty());
+}
+
+TEST(Builtins, PaperLiteralLoads) {
+  const tl::Scenario s = tl::LoadScenario("paper-literal");
+  EXPECT_EQ(s.name, "paper-literal");
+  EXPECT_EQ(s.controller.hlc.formulation, tl::HlcFormulation::kPaper);
+  EXPECT_DOUBLE_EQ(s.dt_llc_s, 0.02);
+  EXPECT_DOUBLE_EQ(s.dt_hlc_s, 0.2);
+  EXPECT_EQ(s.llc_every, 2);
+  EXPECT_EQ(s.hlc_every, 20);
+}
+
+TEST(LoadScenario, EmptyTextGivesDefaults) {
+  const tl::Scenario s = tl::LoadScenarioText("", kFile, "", "empty");
+  EXPECT_EQ(s.name, "empty");
+  EXPECT_EQ(s.source, kFile);
+  EXPECT_DOUBLE_EQ(s.sim.duration_s, tl::SimParams{}.duration_s);
+  EXPECT_DOUBLE_EQ(s.sim.dt_s, tl::SimParams{}.dt_s);
+  EXPECT_FALSE(s.initial.position_given);
+  // Not given: h_d above the anchor at t = 0.
+  const tl::StateVec x0 = tl::InitialState(s);
+  const tl::DeckState d0 = tl::DeckAt(s.ship, 0.0);
+  EXPECT_NEAR(x0[2], d0.p_NS_N[2] - s.controller.h_d_m, 1e-15);
+}
+
+TEST(LoadScenario, EveryContractKeyIsReadIntoTheScenario) {
+  TempDir dir;
+  dir.Write("in/u.csv", std::string(kCsvHeader) + "0,0.01,0.02,-1,0.03,40\n0.5,0,0,-1.1,0,45\n");
+  const std::string yaml =
+      "name: everything\n"
+      "description: all contract keys\n"
+      "sim:\n"
+      "  duration_s: 3\n"
+      "  dt_s: 0.005\n"
+      "  max_excursion_m: 7\n"
+      "initial:\n"
+      "  position_m: [0.1, -0.2, -2.5]\n"
+      "  euler_rad: [0.01, -0.02, 0.03]\n"
+      "  velocity_body_mps: [1, 2, 3]\n"
+      "  rate_body_radps: [0.4, 0.5, 0.6]\n"
+      "  r_fb: 0.07\n"
+      "helicopter:\n"
+      "  Xu: -0.5\n"
+      "  Lb: 150\n"
+      "  Nrfb: -20\n"
+      "  r_hc_m: [0, 0.1, 0.4]\n"
+      "ship:\n"
+      "  kind: static\n"
+      "controller:\n"
+      "  hlc: paper\n"
+      "  dt_llc_s: 0.01\n"
+      "  dt_hlc_s: 0.05\n"
+      "  h_d_m: 2.5\n"
+      "open_loop:\n"
+      "  inputs_csv: in/u.csv\n"
+      "output:\n"
+      "  rate_hz: 20\n"
+      "metrics:\n"
+      "  settle_s: 1.5\n";
+  const tl::Scenario s = tl::LoadScenarioText(yaml, kFile, dir.path().string(), "t");
+  EXPECT_EQ(s.name, "everything");
+  EXPECT_DOUBLE_EQ(s.sim.duration_s, 3.0);
+  EXPECT_DOUBLE_EQ(s.sim.dt_s, 0.005);
+  EXPECT_DOUBLE_EQ(s.sim.max_excursion_m, 7.0);
+  EXPECT_TRUE(s.initial.position_given);
+  EXPECT_EQ(s.initial.position_m, tl::Vec3(0.1, -0.2, -2.5));
+  EXPECT_EQ(s.initial.euler_rad, tl::Vec3(0.01, -0.02, 0.03));
+  EXPECT_EQ(s.initial.velocity_body_mps, tl::Vec3(1, 2, 3));
+  EXPECT_EQ(s.initial.rate_body_radps, tl::Vec3(0.4, 0.5, 0.6));
+  EXPECT_DOUBLE_EQ(s.initial.r_fb, 0.07);
+  EXPECT_DOUBLE_EQ(s.plant.heli.Xu, -0.5);
+  EXPECT_DOUBLE_EQ(s.plant.heli.Lb, 150.0);
+  EXPECT_DOUBLE_EQ(s.plant.heli.Nrfb, -20.0);
+  EXPECT_EQ(s.plant.heli.r_HC_H, tl::Vec3(0, 0.1, 0.4));
+  EXPECT_DOUBLE_EQ(s.controller.model.Lb, 150.0);  // the autopilot's model follows
+  EXPECT_EQ(s.ship.kind, tl::DeckKind::kStatic);
+  EXPECT_EQ(s.controller.hlc.formulation, tl::HlcFormulation::kPaper);
+  EXPECT_DOUBLE_EQ(s.dt_llc_s, 0.01);
+  EXPECT_DOUBLE_EQ(s.dt_hlc_s, 0.05);
+  EXPECT_DOUBLE_EQ(s.controller.h_d_m, 2.5);
+  EXPECT_DOUBLE_EQ(s.output_rate_hz, 20.0);
+  EXPECT_DOUBLE_EQ(s.settle_s, 1.5);
+  EXPECT_EQ(s.steps, 600);
+  EXPECT_EQ(s.llc_every, 2);
+  EXPECT_EQ(s.hlc_every, 10);
+  EXPECT_EQ(s.output_every, 10);
+  // The CSV path is resolved against base_dir and its rows are loaded.
+  EXPECT_EQ(fs::path(s.open_loop_csv), dir.path() / "in/u.csv");
+  ASSERT_EQ(s.open_loop.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.open_loop[1].t_s, 0.5);
+  EXPECT_DOUBLE_EQ(s.open_loop[0].u.dped, 0.03);
+  EXPECT_DOUBLE_EQ(s.open_loop[1].u.tension_N, 45.0);
+  // The initial state is the given one.
+  const tl::StateVec x0 = tl::InitialState(s);
+  EXPECT_DOUBLE_EQ(x0[2], -2.5);
+  EXPECT_DOUBLE_EQ(x0[3], 0.01);
+  EXPECT_DOUBLE_EQ(x0[6], 1.0);
+  EXPECT_DOUBLE_EQ(x0[11], 0.6);
+  EXPECT_DOUBLE_EQ(x0[12], 0.07);
+}
+
+TEST(LoadScenario, EveryTableINameIsAHelicopterKey) {
+  std::string yaml = "helicopter:\n";
+  const auto& table = tl::HelicopterParamTable();
+  for (size_t i = 0; i < table.size(); ++i) {
+    yaml += "  " + std::string(table[i].name) + ": " + std::to_string(1.25 + 0.5 * i) + "\n";
+  }
+  const tl::Scenario s = tl::LoadScenarioText(yaml, kFile, "", "t");
+  for (size_t i = 0; i < table.size(); ++i) {
+    EXPECT_DOUBLE_EQ(s.plant.heli.*(table[i].member), 1.25 + 0.5 * i) << table[i].name;
+  }
+  for (const char* name : {"Xu", "Lb", "Nrfb", "Xa", "Yb", "Ma", "Zcol", "Nped", "Kr", "Krfb"}) {
+    bool found = false;
+    for (const auto& np : table) found = found || np.name == name;
+    EXPECT_TRUE(found) << name;
+  }
+}
+
+TEST(LoadScenario, MultisineShip) {
+  const tl::Scenario s = tl::LoadScenarioText(
+      "ship:\n"
+      "  kind: multisine\n"
+      "  multisine:\n"
+      "    heave:\n"
+      "      - {amp: 0.3, freq_hz: 0.1, phase_rad: 0}\n"
+      "      - {amp: 0.1, freq_hz: 0.25, phase_rad: 1}\n"
+      "    roll:\n"
+      "      - {amp: 0.05, freq_hz: 0.2}\n",
+      kFile, "", "t");
+  EXPECT_EQ(s.ship.kind, tl::DeckKind::kMultisine);
+  ASSERT_EQ(s.ship.terms[tl::kHeave].size(), 2u);
+  EXPECT_DOUBLE_EQ(s.ship.terms[tl::kHeave][1].freq_hz, 0.25);
+  EXPECT_DOUBLE_EQ(s.ship.terms[tl::kHeave][1].phase_rad, 1.0);
+  ASSERT_EQ(s.ship.terms[tl::kRoll].size(), 1u);
+  EXPECT_TRUE(s.ship.terms[tl::kSurge].empty());
+}
+
+TEST(LoadScenario, FileNameGivesNameAndRelativeCsvResolvesAgainstTheScenarioFolder) {
+  TempDir dir;
+  dir.Write("sub/u.csv", std::string(kCsvHeader) + "0,0,0,-1,0,50\n");
+  const std::string path = dir.Write("sub/my-case.yaml",
+                                     "sim:\n  duration_s: 1\nopen_loop:\n  inputs_csv: u.csv\n");
+  const tl::Scenario s = tl::LoadScenario(path);
+  EXPECT_EQ(s.name, "my-case");
+  EXPECT_EQ(s.source, path);
+  EXPECT_EQ(fs::path(s.open_loop_csv), dir.path() / "sub" / "u.csv");
+  EXPECT_EQ(s.open_loop.size(), 1u);
+}
+
+// ---------------------------------------------------------------- unknown keys
+
+TEST(BadScenario, UnknownTopLevelKey) {
+  ExpectBad("sim:\n  duration_s: 1\nsimulation:\n  dt_s: 0.01\n", 3, "simulation", "unknown key");
+}
+
+TEST(BadScenario, UnknownNestedKey) {
+  ExpectBad("sim:\n  duration_s: 1\n  dt: 0.01\n", 3, "sim.dt", "unknown key");
+}
+
+TEST(BadScenario, UnknownKeyTwoLevelsDown) {
+  ExpectBad("sim:\n  duration_s: 1\ncontroller:\n  limits:\n    foo: 1\n", 5, "controller.limits.foo",
+            "unknown key");
+}
+
+TEST(BadScenario, UnknownKeysInEverySection) {
+  ExpectBad("initial:\n  pos: [0, 0, 0]\n", 2, "initial.pos", "unknown key");
+  ExpectBad("helicopter:\n  Xuu: 1\n", 2, "helicopter.Xuu", "unknown key");
+  ExpectBad("ship:\n  kind: static\n  speed: 3\n", 3, "ship.speed", "unknown key");
+  ExpectBad("controller:\n  llc:\n    kp: [1, 1, 1]\n", 3, "controller.llc.kp", "unknown key");
+  ExpectBad("open_loop:\n  csv: u.csv\n", 2, "open_loop.csv", "unknown key");
+  ExpectBad("output:\n  rate: 50\n", 2, "output.rate", "unknown key");
+  ExpectBad("metrics:\n  settle: 1\n", 2, "metrics.settle", "unknown key");
+  ExpectBad("ship:\n  kind: multisine\n  multisine:\n    heave:\n      - {amp: 1, freq: 2}\n", 5,
+            "ship.multisine.heave[0].freq", "unknown key");
+}
+
+// ---------------------------------------------------------------- wrong types
+
+TEST(BadScenario, StringWhereANumberGoes) {
+  ExpectBad("sim:\n  duration_s: ten\n", 2, "sim.duration_s", "expected a number");
+  ExpectBad("helicopter:\n  Xu: abc\n", 2, "helicopter.Xu", "expected a number");
+  ExpectBad("sim:\n  duration_s: true\n", 2, "sim.duration_s", "expected a number");
+}
+
+TEST(BadScenario, ScalarWhereA3ListGoes) {
+  ExpectBad("initial:\n  position_m: 3\n", 2, "initial.position_m", "list of 3");
+}
+
+TEST(BadScenario, TwoListWhereA3ListGoes) {
+  ExpectBad("initial:\n  euler_rad: [0, 0]\n", 2, "initial.euler_rad", "list of 3");
+  ExpectBad("initial:\n  velocity_body_mps: [0, 0, 0, 0]\n", 2, "initial.velocity_body_mps", "list of 3");
+}
+
+TEST(BadScenario, NonNumberInsideA3List) {
+  ExpectBad("initial:\n  rate_body_radps: [0, x, 0]\n", 2, "initial.rate_body_radps", "expected a number");
+}
+
+TEST(BadScenario, MapWhereAScalarGoes) {
+  ExpectBad("sim:\n  dt_s: {a: 1}\n", 2, "sim.dt_s", "expected a number");
+  ExpectBad("initial:\n  r_fb: [1]\n", 2, "initial.r_fb", "expected a number");
+  ExpectBad("controller:\n  hlc: [paper]\n", 2, "controller.hlc", "expected a string");
+}
+
+TEST(BadScenario, ScalarWhereASectionGoes) {
+  ExpectBad("sim: 5\n", 1, "sim", "expected a mapping");
+  ExpectBad("metrics:\n  settle_s: 1\ncontroller: paper\n", 3, "controller", "expected a mapping");
+}
+
+TEST(BadScenario, TopLevelNotAMapping) {
+  ExpectBad("- 1\n- 2\n", 1, "", "expected a mapping");
+}
+
+TEST(BadScenario, WrongTypeInMultisineTerms) {
+  ExpectBad("ship:\n  kind: multisine\n  multisine:\n    surge: 5\n", 4, "ship.multisine.surge",
+            "expected a list");
+  ExpectBad("ship:\n  kind: multisine\n  multisine:\n    surge:\n      - 5\n", 5,
+            "ship.multisine.surge[0]", "expected a mapping");
+}
+
+TEST(BadScenario, WholeNumberRequired) {
+  ExpectBad("controller:\n  max_iterations: 2.5\n", 2, "controller.max_iterations", "whole number");
+}
+
+// ---------------------------------------------------------------- out of range
+
+TEST(BadScenario, NegativeDuration) {
+  ExpectBad("sim:\n  duration_s: -1\n", 2, "sim.duration_s", "out of range");
+}
+
+TEST(BadScenario, ZeroStep) {
+  ExpectBad("sim:\n  dt_s: 0\n", 2, "sim.dt_s", "out of range");
+}
+
+TEST(BadScenario, NegativeSettle) {
+  ExpectBad("metrics:\n  settle_s: -0.5\n", 2, "metrics.settle_s", "out of range");
+}
+
+TEST(BadScenario, UnknownShipKind) {
+  const std::string msg = LoadError("ship:\n  kind: boat\n");
+  ExpectMessage(msg, kFile, 2, "ship.kind", "boat");
+  for (const char* option : {"static", "paper", "multisine"}) EXPECT_TRUE(Contains(msg, option)) << msg;
+}
+
+TEST(BadScenario, UnknownHlc) {
+  const std::string msg = LoadError("controller:\n  dt_llc_s: 0.01\n  hlc: magic\n");
+  ExpectMessage(msg, kFile, 3, "controller.hlc", "magic");
+  for (const char* option : {"paper", "transient_aware"}) EXPECT_TRUE(Contains(msg, option)) << msg;
+}
+
+TEST(BadScenario, OtherRanges) {
+  ExpectBad("helicopter:\n  m: 0\n", 2, "helicopter.m", "out of range");
+  ExpectBad("helicopter:\n  r_hc_m: [0, 0, 20]\n", 2, "helicopter.r_hc_m", "out of range");
+  ExpectBad("initial:\n  euler_rad: [0, 0, 5]\n", 2, "initial.euler_rad", "out of range");
+  ExpectBad("controller:\n  h_d_m: 0\n", 2, "controller.h_d_m", "out of range");
+  ExpectBad("controller:\n  dt_llc_s: -0.01\n", 2, "controller.dt_llc_s", "out of range");
+  ExpectBad("controller:\n  max_iterations: 0\n", 2, "controller.max_iterations", "out of range");
+  ExpectBad("output:\n  rate_hz: 0\n", 2, "output.rate_hz", "out of range");
+  ExpectBad("sim:\n  duration_s: inf\n", 2, "sim.duration_s", "expected a number");
+  ExpectBad("sim:\n  duration_s: nan\n", 2, "sim.duration_s", "expected a number");
+}
+
+TEST(BadScenario, InconsistentLimits) {
+  ExpectBad("controller:\n  limits:\n    dcol_min: 1\n    dcol_max: 0\n", 0, "controller.limits.dcol_min",
+            "dcol_max");
+  ExpectBad("controller:\n  tension_pref_N: 1000\n", 0, "controller.tension_pref_N", "tension limits");
+}
+
+TEST(BadScenario, MultisineTermsWithAnotherKind) {
+  ExpectBad("ship:\n  kind: paper\n  multisine:\n    heave:\n      - {amp: 1, freq_hz: 1}\n", 0,
+            "ship.multisine", "multisine");
+}
+
+// ---------------------------------------------------------------- periods
+
+TEST(BadScenario, HlcPeriodNotAMultipleOfDt) {
+  ExpectBad("controller:\n  dt_hlc_s: 0.015\n", 0, "controller.dt_hlc_s", "multiple of sim.dt_s");
+}
+
+TEST(BadScenario, LlcPeriodShorterThanDt) {
+  ExpectBad("sim:\n  dt_s: 0.01\ncontroller:\n  dt_llc_s: 0.005\n", 0, "controller.dt_llc_s",
+            "multiple of sim.dt_s");
+}
+
+TEST(BadScenario, OutputPeriodNotAMultipleOfDt) {
+  ExpectBad("output:\n  rate_hz: 30\n", 0, "output.rate_hz", "multiple of sim.dt_s");
+}
+
+TEST(BadScenario, DurationNotAMultipleOfDt) {
+  ExpectBad("sim:\n  duration_s: 1.005\n  dt_s: 0.01\n", 0, "sim.duration_s", "multiple of sim.dt_s");
+}
+
+// ---------------------------------------------------------------- malformed YAML, missing files
+
+TEST(BadScenario, MalformedYaml) {
+  ExpectBad("sim:\n  duration_s: [1, 2\n", 0, "", "malformed YAML");
+  ExpectBad("sim:\n  duration_s: 1\n\tdt_s: 2\n", 3, "", "malformed YAML");
+  ExpectBad("sim:\n  a: 1\n b: 2\n", 3, "", "malformed YAML");
+}
+
+TEST(BadScenario, MissingScenarioFile) {
+  TempDir dir;
+  const std::string path = (dir.path() / "nope.yaml").string();
+  try {
+    tl::LoadScenario(path);
+    FAIL() << "no ConfigError";
+  } catch (const tl::ConfigError& e) {
+    ExpectMessage(e.what(), path, 0, "", "no such scenario file");
+    // Mentions the built-ins it would have accepted instead.
+    EXPECT_TRUE(Contains(e.what(), "paper-literal")) << e.what();
+  }
+}
+
+TEST(BadScenario, ErrorsFromAFileNameThatFile) {
+  TempDir dir;
+  const std::string path = dir.Write("bad.yaml", "sim:\n  duration_s: 1\n  dt: 0.01\n");
+  try {
+    tl::LoadScenario(path);
+    FAIL() << "no ConfigError";
+  } catch (const tl::ConfigError& e) {
+    ExpectMessage(e.what(), path, 3, "sim.dt", "unknown key");
+  }
+}
+
+// Gap: the message names the CSV path but neither the scenario key that gave it
+// (open_loop.inputs_csv) nor the scenario file and line.
+TEST(BadScenario, MissingInputsCsvNamesTheCsvAndTheKey) {
+  TempDir dir;
+  const std::string csv = (dir.path() / "missing.csv").string();
+  const std::string msg = LoadError("open_loop:\n  inputs_csv: missing.csv\n", dir.path().string());
+  ExpectMessage(msg, csv, 0, "", "cannot open");
+  EXPECT_TRUE(NamesKey(msg, "open_loop.inputs_csv")) << "must name the key open_loop.inputs_csv: " << msg;
+}
+
+// ---------------------------------------------------------------- malformed inputs CSV
+
+class BadCsv : public ::testing::Test {
+ protected:
+  // Loads a scenario whose open_loop.inputs_csv is a file with `text`; returns the error.
+  std::string Error(const std::string& text) {
+    csv_ = dir_.Write("u.csv", text);
+    return LoadError("open_loop:\n  inputs_csv: u.csv\n", dir_.path().string());
+  }
+  TempDir dir_;
+  std::string csv_;
+};
+
+TEST_F(BadCsv, WrongHeader) {
+  ExpectMessage(Error("t,a,b,dcol,dped\n0,0,0,-1,0\n"), csv_, 1, "", "header");
+  ExpectMessage(Error("time,a,b,dcol,dped,F\n0,0,0,-1,0,1\n"), csv_, 1, "", "header");
+}
+
+TEST_F(BadCsv, EmptyFile) { ExpectMessage(Error(""), csv_, 0, "", "empty"); }
+
+TEST_F(BadCsv, HeaderOnly) { ExpectMessage(Error(kCsvHeader), csv_, 0, "", "no data rows"); }
+
+TEST_F(BadCsv, NonNumericCellNamesFileAndLine) {
+  const std::string msg = Error(std::string(kCsvHeader) + "0,0,0,-1,0,50\n0.1,0,0,-1,0,50\n0.2,0,abc,-1,0,50\n");
+  ExpectMessage(msg, csv_, 4, "", "expected 6 comma-separated numbers");
+  EXPECT_TRUE(Contains(msg, "abc")) << msg;
+}
+
+TEST_F(BadCsv, LineNumbersCountBlankLines) {
+  ExpectMessage(Error(std::string(kCsvHeader) + "0,0,0,-1,0,50\n\n0.2,0,0,-1,0,x\n"), csv_, 4, "",
+                "expected 6 comma-separated numbers");
+}
+
+TEST_F(BadCsv, ShortRow) {
+  ExpectMessage(Error(std::string(kCsvHeader) + "0,0,0,-1,0,50\n0.1,0,0,-1,0\n"), csv_, 3, "",
+                "expected 6 comma-separated numbers");
+}
+
+TEST_F(BadCsv, LongRow) {
+  ExpectMessage(Error(std::string(kCsvHeader) + "0,0,0,-1,0,50,7\n"), csv_, 2, "",
+                "expected 6 comma-separated numbers");
+}
+
+TEST_F(BadCsv, NonFiniteCell) {
+  ExpectMessage(Error(std::string(kCsvHeader) + "0,0,0,-1,0,nan\n"), csv_, 2, "",
+                "expected 6 comma-separated numbers");
+}
+
+TEST_F(BadCsv, RepeatedTime) {
+  ExpectMessage(Error(std::string(kCsvHeader) + "0,0,0,-1,0,50\n0,0,0,-1,0,50\n"), csv_, 3, "", "t must increase");
+}
+
+TEST_F(BadCsv, DecreasingTime) {
+  ExpectMessage(Error(std::string(kCsvHeader) + "0,0,0,-1,0,50\n0.5,0,0,-1,0,50\n0.4,0,0,-1,0,50\n"), csv_, 4, "",
+                "t must increase");
+}
+
+// ---------------------------------------------------------------- strictness gaps
+
+// Gap: yaml-cpp keeps duplicate keys; the loader reads the first and silently ignores the
+// second, so a user's later value has no effect.
+TEST(StrictnessGap, DuplicateKeyIsRejected) {
+  ExpectBad("sim:\n  duration_s: 1\n  duration_s: 2\n", 3, "sim.duration_s", "duplicate");
+}
+
+TEST(StrictnessGap, DuplicateSectionIsRejected) {
+  ExpectBad("sim:\n  duration_s: 1\nsim:\n  dt_s: 0.02\n", 3, "sim", "duplicate");
+}
+
+// Gap: a quoted scalar is a YAML string, yet "5" is accepted where a number goes.
+TEST(StrictnessGap, QuotedStringWhereANumberGoesIsRejected) {
+  ExpectBad("sim:\n  duration_s: \"5\"\n", 2, "sim.duration_s", "expected a number");
+}
+
+// Gap: a key with no value is reported at the line of whatever follows it (here the next
+// key, line 3), not at the key's own line 2.
+TEST(StrictnessGap, EmptyValueIsReportedAtItsKeysLine) {
+  ExpectBad("sim:\n  duration_s:\n  dt_s: 0.01\n", 2, "sim.duration_s", "expected a number");
+}
