@@ -3,7 +3,7 @@ name: paper-literal
 description: " paper's deck motion, paper's HLC as written, dT_H = 0.2 s, dT_L = 0.02 s"
 sim:
   duration_s: 20
-  dt_s: 0.01
+  dt_s: 0.02
 ship:
   kind: paper
 controller:

@@ -13,6 +13,16 @@ using Mat3 = Eigen::Matrix3d;
 // R_NB = Rz(psi) Ry(theta) Rx(phi): maps vectors expressed in body B to frame N.
 Mat3 RotationFromEuler(const Vec3& euler_rad);
 
+// Sines and cosines of the three Euler angles, evaluated once for several matrices.
+struct EulerTrig {
+  double cf, sf, ct, st, cp, sp;
+  explicit EulerTrig(const Vec3& euler_rad);
+};
+Mat3 RotationFromEuler(const EulerTrig& t);
+Mat3 EulerRateMatrix(const EulerTrig& t);
+Mat3 EulerRateMatrixInverse(const EulerTrig& t);
+Mat3 EulerRateMatrixDot(const EulerTrig& t, const Vec3& euler_rate_radps);
+
 // Pi(Theta): Euler-angle rates from body rates, Theta_dot = Pi * w_NB_B (E3).
 // Singular at theta = +-pi/2; callers check |theta| before use.
 Mat3 EulerRateMatrix(const Vec3& euler_rad);

@@ -1,8 +1,12 @@
-// Bounded linear least squares, min |A x - b|^2 subject to lo <= x <= hi, for small
-// fixed sizes, by a primal active-set method (Lawson-Hanson / Stark-Parker BVLS).
-// Fixed-size Eigen storage: no allocation. Used by the HLC's E21 solve.
+// Bounded least squares for small fixed sizes by a primal active-set method
+// (Lawson-Hanson / Stark-Parker BVLS). Fixed-size Eigen storage: no allocation.
+//  - SolveBoxLsq:          min |A x - b|^2                          lo <= x <= hi
+//  - SolvePenalizedBoxLsq: min rho |J x - r|^2 + |W (x - p)|^2       lo <= x <= hi
+//    (W diagonal > 0), the form of the HLC's E21 solve: a moment target J x = r held
+//    with weight rho, and a preference p that picks one point of a redundant set.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/QR>
 
@@ -13,15 +17,14 @@ struct BoxLsqResult {
   bool converged = false;  // false: iteration cap reached (x is feasible regardless)
 };
 
-// x holds the warm start on entry (clamped into the box) and the solution on return.
-template <int M, int N>
-BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A,
-                         const Eigen::Matrix<double, M, 1>& b,
-                         const Eigen::Matrix<double, N, 1>& lo,
-                         const Eigen::Matrix<double, N, 1>& hi,
-                         Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
+// The active-set loop shared by both problems. Problem provides, for a mask of free
+// variables (bound[i] == 0) and the held values in x, SolveFree(bound, x) -> minimiser
+// over the free variables (held entries returned unchanged), and Gradient(x).
+template <int N, class Problem>
+BoxLsqResult ActiveSetBox(const Problem& prob, const Eigen::Matrix<double, N, 1>& lo,
+                          const Eigen::Matrix<double, N, 1>& hi, Eigen::Matrix<double, N, 1>* x,
+                          int max_iterations) {
   using VecN = Eigen::Matrix<double, N, 1>;
-  using MatMN = Eigen::Matrix<double, M, N>;
   // bound[i]: 0 free, -1 held at lo, +1 held at hi, 2 pinned (lo == hi).
   int bound[N];
   *x = x->cwiseMax(lo).cwiseMin(hi);
@@ -29,16 +32,8 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A,
     bound[i] = lo[i] >= hi[i] ? 2 : (*x)[i] <= lo[i] ? -1 : (*x)[i] >= hi[i] ? 1 : 0;
   }
   BoxLsqResult res;
-  Eigen::ColPivHouseholderQR<MatMN> qr;
   for (res.iterations = 1; res.iterations <= max_iterations; ++res.iterations) {
-    // Least squares over the free variables with the held ones at their bounds.
-    MatMN Af = A;
-    VecN xh = *x;
-    for (int i = 0; i < N; ++i) {
-      if (bound[i] == 0) xh[i] = 0.0; else Af.col(i).setZero();
-    }
-    qr.compute(Af);
-    VecN z = qr.solve(b - A * xh);
+    const VecN z = prob.SolveFree(bound, *x);
     // Step toward z, stopping at the first bound that a free variable meets.
     double step = 1.0;
     int blocking = -1;
@@ -62,7 +57,7 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A,
       continue;
     }
     // Free set optimal: release the held variable whose gradient points most inward.
-    const VecN g = A.transpose() * (A * (*x) - b);
+    const VecN g = prob.Gradient(*x);
     const double tol = 1e-12 * (1.0 + g.cwiseAbs().maxCoeff());
     int release = -1;
     double worst = tol;
@@ -81,6 +76,88 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A,
   }
   res.iterations = max_iterations;
   return res;
+}
+
+// Dense problem |A x - b|^2; A must have full column rank. Free columns are packed into
+// max-size storage (no heap) and solved by Householder QR.
+template <int M, int N>
+struct DenseBoxLsq {
+  using VecN = Eigen::Matrix<double, N, 1>;
+  const Eigen::Matrix<double, M, N>& A;
+  const Eigen::Matrix<double, M, 1>& b;
+  VecN SolveFree(const int* bound, const VecN& x) const {
+    using MatFree = Eigen::Matrix<double, M, Eigen::Dynamic, 0, M, N>;
+    using VecFree = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+    int nfree = 0, cols[N];
+    Eigen::Matrix<double, M, 1> rhs = b;
+    for (int i = 0; i < N; ++i) {
+      if (bound[i] == 0) cols[nfree++] = i; else rhs -= A.col(i) * x[i];
+    }
+    VecN z = x;
+    if (nfree == 0) return z;
+    MatFree Af(M, nfree);
+    for (int j = 0; j < nfree; ++j) Af.col(j) = A.col(cols[j]);
+    const VecFree zf = Eigen::HouseholderQR<MatFree>(Af).solve(rhs);
+    for (int j = 0; j < nfree; ++j) z[cols[j]] = zf[j];
+    return z;
+  }
+  VecN Gradient(const VecN& x) const { return A.transpose() * (A * x - b); }
+};
+
+template <int M, int N>
+BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A, const Eigen::Matrix<double, M, 1>& b,
+                         const Eigen::Matrix<double, N, 1>& lo, const Eigen::Matrix<double, N, 1>& hi,
+                         Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
+  return ActiveSetBox<N>(DenseBoxLsq<M, N>{A, b}, lo, hi, x, max_iterations);
+}
+
+// Penalised least-norm problem. On a free set F the minimiser has the closed form
+// x_F = p_F + W_F^-2 J_F^T S^-1 (r' - J_F p_F), S = J_F W_F^-2 J_F^T + I / rho (K x K),
+// where r' is r less the held columns' part: a K x K solve that stays well conditioned
+// however large rho is against W (Woodbury identity of the stacked problem).
+template <int K, int N>
+struct PenalizedBoxLsq {
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using VecK = Eigen::Matrix<double, K, 1>;
+  const Eigen::Matrix<double, K, N>& J;
+  const VecK& r;
+  const VecN& w;  // diagonal of W
+  const VecN& p;
+  double rho;
+  VecN SolveFree(const int* bound, const VecN& x) const {
+    VecK rhs = r;
+    Eigen::Matrix<double, K, K> S = Eigen::Matrix<double, K, K>::Identity() / rho;
+    VecN winv2 = VecN::Zero();
+    for (int i = 0; i < N; ++i) {
+      if (bound[i] == 0) {
+        winv2[i] = 1.0 / (w[i] * w[i]);
+        rhs -= J.col(i) * p[i];
+        S += winv2[i] * J.col(i) * J.col(i).transpose();
+      } else {
+        rhs -= J.col(i) * x[i];
+      }
+    }
+    const VecK y = S.ldlt().solve(rhs);
+    VecN z = x;
+    for (int i = 0; i < N; ++i) {
+      if (bound[i] == 0) z[i] = p[i] + winv2[i] * J.col(i).dot(y);
+    }
+    return z;
+  }
+  VecN Gradient(const VecN& x) const {
+    return rho * J.transpose() * (J * x - r) + w.cwiseProduct(w).cwiseProduct(x - p);
+  }
+};
+
+template <int K, int N>
+BoxLsqResult SolvePenalizedBoxLsq(const Eigen::Matrix<double, K, N>& J,
+                                  const Eigen::Matrix<double, K, 1>& r,
+                                  const Eigen::Matrix<double, N, 1>& w,
+                                  const Eigen::Matrix<double, N, 1>& p, double rho,
+                                  const Eigen::Matrix<double, N, 1>& lo,
+                                  const Eigen::Matrix<double, N, 1>& hi,
+                                  Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
+  return ActiveSetBox<N>(PenalizedBoxLsq<K, N>{J, r, w, p, rho}, lo, hi, x, max_iterations);
 }
 
 }  // namespace tl

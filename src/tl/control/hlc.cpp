@@ -72,14 +72,15 @@ Vec3 RequiredMoment(const HelicopterParams& m, const HlcParams& hlc,
                     const HelicopterEstimate& est, const DeckState& deck) {
   const Vec3& e = est.euler_rad;
   const Vec3& w = est.w_NH_H;
-  const Vec3 e_dot = EulerRateMatrix(e) * w;
+  const EulerTrig trig(e);
+  const Vec3 e_dot = EulerRateMatrix(trig) * w;
   // E20: attitude PD about the deck's attitude, yaw error wrapped.
   Vec3 err = e - deck.euler_rad;
   err[2] = WrapAngle(err[2]);
   const Vec3 acc = deck.euler_acc_radps2 - hlc.kd_att_per_s.cwiseProduct(e_dot - deck.euler_rate_radps) -
                    hlc.kp_att_per_s2.cwiseProduct(err);
   // E19: body angular acceleration and the Euler equation's moment.
-  const Vec3 w_dot = EulerRateMatrixInverse(e) * (acc - EulerRateMatrixDot(e, e_dot) * w);
+  const Vec3 w_dot = EulerRateMatrixInverse(trig) * (acc - EulerRateMatrixDot(trig, e_dot) * w);
   const Vec3 I(m.Ixx, m.Iyy, m.Izz);
   return I.cwiseProduct(w_dot) + w.cross(I.cwiseProduct(w));
 }
@@ -145,34 +146,38 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   Vec4 u = warm_.cwiseMax(lo).cwiseMin(hi);
   Vec3 shift = Vec3::Zero();
   Vec3 r = (ModelMoment(c, u) - tau_req) / kMomentScale_Nm;
-  const double sq_rho = std::sqrt(kMomentWeight);
+  const bool affine = h.formulation == HlcFormulation::kTransientAware;
   out_.status = HlcStatus::kNotConverged;
+  Eigen::Matrix<double, 3, 4> Jm;
   int it = 0;
   for (it = 1; it <= h.max_iterations; ++it) {
-    // Central-difference Jacobian of the scaled moment in the scaled unknowns.
-    Eigen::Matrix<double, 3, 4> Jm;
-    for (int i = 0; i < 4; ++i) {
-      const double hstep = 1e-5 * kUnknownScale[i];
-      Vec4 up = u, um = u;
-      up[i] += hstep;
-      um[i] -= hstep;
-      Jm.col(i) = (ModelMoment(c, up) - ModelMoment(c, um)) / (2e-5 * kMomentScale_Nm);
+    // Jacobian of the scaled moment in the scaled unknowns. The transient-aware model
+    // is affine in the unknowns: one forward difference per solve is exact up to
+    // rounding. The paper's model is not: central differences at every iteration.
+    if (it == 1 || !affine) {
+      const Vec3 m0 = ModelMoment(c, u);
+      for (int i = 0; i < 4; ++i) {
+        const double hstep = 1e-5 * kUnknownScale[i];
+        Vec4 up = u, um = u;
+        up[i] += hstep;
+        um[i] -= hstep;
+        Jm.col(i) = affine ? Vec3((ModelMoment(c, up) - m0) / (1e-5 * kMomentScale_Nm))
+                           : Vec3((ModelMoment(c, up) - ModelMoment(c, um)) / (2e-5 * kMomentScale_Nm));
+      }
     }
-    // Stacked problem in the step dy: moment rows, then preference rows.
-    Eigen::Matrix<double, 7, 4> A;
-    Eigen::Matrix<double, 7, 1> b;
-    A.topRows<3>() = sq_rho * Jm;
-    b.head<3>() = -sq_rho * (r - shift);
-    A.bottomRows<4>() = wsqrt.asDiagonal();
-    b.tail<4>() = -wsqrt.cwiseProduct((u - pref).cwiseQuotient(kUnknownScale));
+    // Step dy: moment target J dy = shift - r held with weight rho, preference toward
+    // pref, within the bounds.
+    const Vec3 target = shift - r;
+    const Vec4 pref_dy = (pref - u).cwiseQuotient(kUnknownScale);
     const Vec4 ylo = (lo - u).cwiseQuotient(kUnknownScale);
     const Vec4 yhi = (hi - u).cwiseQuotient(kUnknownScale);
     Vec4 dy = Vec4::Zero();
-    SolveBoxLsq<7, 4>(A, b, ylo, yhi, &dy);
+    SolvePenalizedBoxLsq<3, 4>(Jm, target, wsqrt, pref_dy, kMomentWeight, ylo, yhi, &dy);
     u = (u + dy.cwiseProduct(kUnknownScale)).cwiseMax(lo).cwiseMin(hi);
     r = (ModelMoment(c, u) - tau_req) / kMomentScale_Nm;
     const double res_Nm = kMomentScale_Nm * r.norm();
-    if (res_Nm <= h.residual_tol_Nm && dy.norm() < 1e-6) {
+    // Met: for the affine model one step is exact; the nonlinear one must also settle.
+    if (res_Nm <= h.residual_tol_Nm && (affine || dy.norm() < 1e-6)) {
       out_.status = HlcStatus::kMet;
       break;
     }

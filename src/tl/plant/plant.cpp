@@ -33,7 +33,8 @@ PlantStatus PlantDerivative(const PlantParams& params, const StateVec& x, const 
   if (std::abs(std::cos(euler[1])) < 1e-9) return PlantStatus::kSingularAttitude;
 
   // Geometry: rotation and the straight cable to the anchor.
-  const Mat3 R_NH = RotationFromEuler(euler);
+  const EulerTrig trig(euler);
+  const Mat3 R_NH = RotationFromEuler(trig);
   const CableGeometry cable = ComputeCable(p, PosN(x), R_NH, p_NS_N);
   if (cable.length_m < 1e-9) return PlantStatus::kCableCollapsed;
 
@@ -47,7 +48,7 @@ PlantStatus PlantDerivative(const PlantParams& params, const StateVec& x, const 
   // Newton-Euler in body axes (E2) and the kinematics (E3).
   const Vec3 I = Vec3(p.Ixx, p.Iyy, p.Izz);
   x_dot->segment<3>(idx::kPos) = R_NH * v_B;
-  x_dot->segment<3>(idx::kEuler) = EulerRateMatrix(euler) * w_B;
+  x_dot->segment<3>(idx::kEuler) = EulerRateMatrix(trig) * w_B;
   x_dot->segment<3>(idx::kVel) = wr.force_B / p.m - w_B.cross(v_B);
   x_dot->segment<3>(idx::kRate) = (wr.moment_B - w_B.cross(I.cwiseProduct(w_B))).cwiseQuotient(I);
   (*x_dot)[idx::kRfb] = YawDamperRate(p, w_B[2], r_fb);
@@ -62,9 +63,9 @@ PlantStatus PlantDerivative(const PlantParams& params, const StateVec& x, const 
 PlantStatus Rk4Step(const PlantParams& params, const DeckMotionParams& deck, double t,
                     double dt, const Inputs& u, StateVec* x) {
   StateVec k1, k2, k3, k4;
-  const Vec3 a0 = DeckAt(deck, t).p_NS_N;
-  const Vec3 ah = DeckAt(deck, t + 0.5 * dt).p_NS_N;
-  const Vec3 a1 = DeckAt(deck, t + dt).p_NS_N;
+  const Vec3 a0 = DeckAnchorAt(deck, t);
+  const Vec3 ah = DeckAnchorAt(deck, t + 0.5 * dt);
+  const Vec3 a1 = DeckAnchorAt(deck, t + dt);
   PlantStatus s;
   if ((s = PlantDerivative(params, *x, u, a0, &k1)) != PlantStatus::kOk) return s;
   if ((s = PlantDerivative(params, *x + 0.5 * dt * k1, u, ah, &k2)) != PlantStatus::kOk) return s;

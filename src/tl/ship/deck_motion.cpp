@@ -39,4 +39,15 @@ DeckState DeckAt(const DeckMotionParams& params, double t) {
   return d;
 }
 
+Vec3 DeckAnchorAt(const DeckMotionParams& params, double t) {
+  Vec3 p = Vec3::Zero();
+  if (params.kind == DeckKind::kStatic) return p;
+  for (int k = kSurge; k <= kHeave; ++k) {
+    for (const SineTerm& s : params.terms[k]) {
+      p[k] += s.amp * std::sin(2.0 * std::numbers::pi * s.freq_hz * t + s.phase_rad);
+    }
+  }
+  return p;
+}
+
 }  // namespace tl

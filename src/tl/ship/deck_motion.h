@@ -37,5 +37,7 @@ DeckMotionParams PaperDeckMotion();
 
 // Deck pose, velocity and acceleration at time t_s. Pure; allocates nothing.
 DeckState DeckAt(const DeckMotionParams& params, double t_s);
+// The anchor position alone (what the plant needs), at a third of the cost.
+Vec3 DeckAnchorAt(const DeckMotionParams& params, double t_s);
 
 }  // namespace tl
