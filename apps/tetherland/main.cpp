@@ -34,12 +34,14 @@ void RemoveStaleResults(const std::string& dir) {
 
 void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string& dir) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
-  const tl::WindowMetrics& m = r.settled;
+  const tl::WindowMetrics& m = r.settled.samples > 0 ? r.settled : r.whole;
+  char window[64];
+  std::snprintf(window, sizeof window, r.settled.samples > 0 ? "after %.3g s" : "whole run (stopped before %.3g s)", s.settle_s);
   std::printf("scenario %s: %s (%s), %.3g s simulated in %.3g s (%.0fx real time)\n",
               s.name.c_str(), r.ok ? "ok" : "diverged", r.reason.c_str(), r.sim_time_s,
               r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0);
-  std::printf("  after %.3g s: |x-x_s| <= %.3f m, |y-y_s| <= %.3f m, |z-z_d| <= %.4f m\n",
-              s.settle_s, m.max_abs_x_rel_m, m.max_abs_y_rel_m, m.max_abs_z_err_m);
+  std::printf("  %s: |x-x_s| <= %.3f m, |y-y_s| <= %.3f m, |z-z_d| <= %.4f m\n",
+              window, m.max_abs_x_rel_m, m.max_abs_y_rel_m, m.max_abs_z_err_m);
   std::printf("  attitude error <= phi %.3f, theta %.3f, psi %.3f deg\n",
               m.max_abs_att_err_rad[0] * kDeg, m.max_abs_att_err_rad[1] * kDeg,
               m.max_abs_att_err_rad[2] * kDeg);

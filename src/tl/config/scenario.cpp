@@ -127,6 +127,8 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   sim.Number("duration_s", &s.sim.duration_s, Range::Positive());
   sim.Number("dt_s", &s.sim.dt_s, Range::Closed(1e-6, 1.0));
   sim.Number("max_excursion_m", &s.sim.max_excursion_m, Range::Positive());
+  sim.Number("max_att_err_deg", &s.sim.max_att_err_deg, Range::Closed(1.0, 180.0));
+  sim.Number("min_height_m", &s.sim.min_height_m, Range::Any());
   sim.Finish();
 
   YamlSection init = top.Child("initial");

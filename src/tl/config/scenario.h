@@ -17,6 +17,8 @@ struct SimParams {
   double duration_s = 20.0;
   double dt_s = 0.01;              // plant integration step (RK4)
   double max_excursion_m = 50.0;   // distance from the anchor that stops the run
+  double max_att_err_deg = 90.0;   // attitude error from the deck that stops the run
+  double min_height_m = 0.3;       // CoM height above the anchor that stops it (deck strike) [decision]
 };
 
 struct InitialParams {

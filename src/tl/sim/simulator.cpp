@@ -1,5 +1,6 @@
 #include "tl/sim/simulator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -16,7 +17,14 @@ namespace tl {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kPitchLimit_rad = (90.0 - 5.0) * std::numbers::pi / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kPitchLimit_rad = (90.0 - 5.0) * kDegToRad;
+
+double MaxAbsAttitudeError(const Vec3& euler, const DeckState& deck) {
+  double m = 0.0;
+  for (int i = 0; i < 3; ++i) m = std::max(m, std::abs(WrapAngle(euler[i] - deck.euler_rad[i])));
+  return m;
+}
 
 // Truth adapter: what a perfect sensor suite would hand the autopilot.
 HelicopterEstimate TrueEstimate(const StateVec& x, const Mat3& R_NH) {
@@ -50,6 +58,7 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   const bool open_loop = !s.open_loop.empty();
   const double dt = s.sim.dt_s;
   const HelicopterParams& heli = s.plant.heli;
+  const double max_att_err_rad = s.sim.max_att_err_deg * kDegToRad;
 
   // Controllers (closed loop only) and the held commands.
   LowLevelController llc(s.controller);
@@ -74,6 +83,12 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     const double excursion = (PosN(x) - deck.p_NS_N).norm();
     if (excursion > s.sim.max_excursion_m) {
       res.ok = false; res.reason = At("excursion from the anchor beyond sim.max_excursion_m", t); break;
+    }
+    if (deck.p_NS_N[2] - x[idx::kPos + 2] < s.sim.min_height_m) {
+      res.ok = false; res.reason = At("height above the anchor below sim.min_height_m (deck strike)", t); break;
+    }
+    if (!open_loop && MaxAbsAttitudeError(Euler(x), deck) > max_att_err_rad) {
+      res.ok = false; res.reason = At("attitude error from the deck beyond sim.max_att_err_deg (control lost)", t); break;
     }
 
     // Measurement (truth adapter) and the control updates due at this tick.
@@ -156,15 +171,18 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
 }
 
 namespace {
+// Metrics of a window; maxima are null when the window holds no sample (a run that
+// stopped before the settle time), never a zero that would read as perfect tracking.
 nlohmann::json WindowJson(const WindowMetrics& m) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto val = [&](double v) { return m.samples > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json j;
-  j["max_abs_x_rel_m"] = m.max_abs_x_rel_m;
-  j["max_abs_y_rel_m"] = m.max_abs_y_rel_m;
-  j["max_abs_z_err_m"] = m.max_abs_z_err_m;
-  j["max_abs_att_err_deg"] = {{"phi", m.max_abs_att_err_rad[0] * kDeg},
-                              {"theta", m.max_abs_att_err_rad[1] * kDeg},
-                              {"psi", m.max_abs_att_err_rad[2] * kDeg}};
+  j["max_abs_x_rel_m"] = val(m.max_abs_x_rel_m);
+  j["max_abs_y_rel_m"] = val(m.max_abs_y_rel_m);
+  j["max_abs_z_err_m"] = val(m.max_abs_z_err_m);
+  j["max_abs_att_err_deg"] = {{"phi", val(m.max_abs_att_err_rad[0] * kDeg)},
+                              {"theta", val(m.max_abs_att_err_rad[1] * kDeg)},
+                              {"psi", val(m.max_abs_att_err_rad[2] * kDeg)}};
   nlohmann::json inputs, sats;
   for (int i = 0; i < 5; ++i) {
     if (m.samples > 0) inputs[kInputNames[i]] = {{"min", m.input_min[i]}, {"max", m.input_max[i]}};

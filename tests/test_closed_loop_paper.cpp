@@ -1,0 +1,107 @@
+// Closed-loop results of the issue, measured on the built-in scenarios.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "tl/config/scenario.h"
+#include "tl/sim/simulator.h"
+
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+TEST(ClosedLoopPaper, MeetsTheIssueBoundsAfterSettle) {
+  const tl::Scenario s = tl::LoadScenario("paper");
+  const tl::RunResult r = tl::Simulate(s, nullptr);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_DOUBLE_EQ(r.sim_time_s, 20.0);
+  const tl::WindowMetrics& m = r.settled;
+  // Issue bounds over t >= 4 s: attitude 0.5 deg per axis, height 1 cm, the paper's
+  // excursion bounds 0.4 m in x and 0.2 m in y.
+  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 0.5) << "axis " << i;
+  EXPECT_LE(m.max_abs_z_err_m, 0.01);
+  EXPECT_LE(m.max_abs_x_rel_m, 0.4);
+  EXPECT_LE(m.max_abs_y_rel_m, 0.2);
+  // Every E21 solve met the required moment.
+  EXPECT_EQ(m.hlc_failures, 0);
+  EXPECT_LT(m.hlc_max_residual_Nm, s.controller.hlc.residual_tol_Nm);
+}
+
+TEST(ClosedLoopPaper, NoInputPastItsLimitsOverTheWholeRun) {
+  const tl::Scenario s = tl::LoadScenario("paper");
+  const tl::RunResult r = tl::Simulate(s, nullptr);
+  ASSERT_TRUE(r.ok) << r.reason;
+  const tl::InputLimits& L = s.controller.limits;
+  const tl::WindowMetrics& m = r.whole;
+  const double lo[5] = {-L.flap_max_rad, -L.flap_max_rad, L.dcol_min, L.dped_min, L.tension_min_N};
+  const double hi[5] = {L.flap_max_rad, L.flap_max_rad, L.dcol_max, L.dped_max, L.tension_max_N};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_GE(m.input_min[i], lo[i]) << tl::kInputNames[i];
+    EXPECT_LE(m.input_max[i], hi[i]) << tl::kInputNames[i];
+  }
+  // The LLC never had to clip a, b or dcol, and no negative tension was commanded.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(m.saturations[i], 0) << tl::kInputNames[i];
+  EXPECT_EQ(m.negative_tension_clamps, 0);
+}
+
+TEST(ClosedLoopPaper, StepKeepsTrajectoryWithin1e4mOfATenTimesFinerStep) {
+  tl::Scenario coarse = tl::LoadScenario("paper");
+  tl::Scenario fine = coarse;
+  // Ten times finer plant step, same control and output schedule in time.
+  fine.sim.dt_s = coarse.sim.dt_s / 10.0;
+  fine.steps = coarse.steps * 10;
+  fine.llc_every = coarse.llc_every * 10;
+  fine.hlc_every = coarse.hlc_every * 10;
+  fine.output_every = coarse.output_every * 10;
+  tl::MemorySink a, b;
+  ASSERT_TRUE(tl::Simulate(coarse, &a).ok);
+  ASSERT_TRUE(tl::Simulate(fine, &b).ok);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < a.rows.size(); ++i) {
+    ASSERT_NEAR(a.rows[i].t_s, b.rows[i].t_s, 1e-12);
+    worst = std::max(worst, (tl::PosN(a.rows[i].x) - tl::PosN(b.rows[i].x)).norm());
+  }
+  EXPECT_LE(worst, 1e-4);
+  RecordProperty("max_position_difference_m", std::to_string(worst));
+}
+
+TEST(ClosedLoopPaper, SameScenarioSameRows) {
+  const tl::Scenario s = tl::LoadScenario("paper");
+  tl::MemorySink a, b;
+  tl::Simulate(s, &a);
+  tl::Simulate(s, &b);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (size_t i = 0; i < a.rows.size(); ++i) ASSERT_EQ(a.rows[i].x, b.rows[i].x) << "row " << i;
+}
+
+// The paper's HLC as written loses the attitude on this model (MODEL.md section 9): its
+// moment model leaves out the LLC's set-point channel, so its solves miss the required
+// moment and the run stops with a reason, never a crash or a NaN.
+TEST(ClosedLoopPaperLiteral, StopsWithItsReasonAndReportsUnmetSolves) {
+  const tl::Scenario s = tl::LoadScenario("paper-literal");
+  tl::MemorySink rows;
+  const tl::RunResult r = tl::Simulate(s, &rows);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find(" at t = "), std::string::npos) << r.reason;
+  EXPECT_LT(r.sim_time_s, s.sim.duration_s);
+  EXPECT_GT(r.whole.hlc_failures, 0);
+  EXPECT_GT(r.whole.hlc_max_residual_Nm, 100.0);
+  for (const tl::LogRow& row : rows.rows) ASSERT_TRUE(row.x.allFinite());
+}
+
+TEST(ClosedLoopDivergence, NonFiniteAndSingularStatesStopTheRunCleanly) {
+  tl::Scenario s = tl::LoadScenario("paper");
+  s.initial.rate_body_radps = tl::Vec3(0.0, 40.0, 0.0);  // a violent pitch rate
+  tl::MemorySink rows;
+  const tl::RunResult r = tl::Simulate(s, &rows);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.reason.empty());
+  for (const tl::LogRow& row : rows.rows) {
+    ASSERT_TRUE(row.x.allFinite());
+    ASSERT_LT(std::abs(row.x[tl::idx::kEuler + 1]), (90.0 - 5.0) / kDeg);
+  }
+}
+
+}  // namespace
