@@ -26,7 +26,7 @@ long long TicksOf(const YamlSection& sec, const char* key, double period_s, doub
 void ReadHelicopter(YamlSection sec, HelicopterParams* p) {
   for (const NamedParam& np : HelicopterParamTable()) {
     const bool must_be_positive = np.name == "m" || np.name == "Ixx" || np.name == "Iyy" ||
-                                  np.name == "Izz" || np.name == "tau_f" || np.name == "tau_s";
+                                  np.name == "Izz" || np.name.starts_with("tau");
     sec.Number(np.name.data(), &(p->*np.member), must_be_positive ? Range::Positive() : Range::Any());
   }
   sec.Vector3("r_hc_m", &p->r_HC_H, Range::Closed(-10.0, 10.0));

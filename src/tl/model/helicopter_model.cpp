@@ -2,9 +2,9 @@
 
 namespace tl {
 
-const std::array<NamedParam, 45>& HelicopterParamTable() {
+const std::array<NamedParam, 47>& HelicopterParamTable() {
   using P = HelicopterParams;
-  static const std::array<NamedParam, 45> kTable = {{
+  static const std::array<NamedParam, 47> kTable = {{
       {"m", &P::m},       {"Ixx", &P::Ixx},   {"Iyy", &P::Iyy},   {"Izz", &P::Izz},
       {"Xu", &P::Xu},     {"Xa", &P::Xa},     {"Yv", &P::Yv},     {"Yb", &P::Yb},
       {"Yped", &P::Yped}, {"Lu", &P::Lu},     {"Lv", &P::Lv},     {"Lw", &P::Lw},
@@ -16,7 +16,7 @@ const std::array<NamedParam, 45>& HelicopterParamTable() {
       {"Ab", &P::Ab},     {"Ac", &P::Ac},     {"Ba", &P::Ba},     {"Bd", &P::Bd},
       {"Alat", &P::Alat}, {"Alon", &P::Alon}, {"Blat", &P::Blat}, {"Blon", &P::Blon},
       {"Clon", &P::Clon}, {"Dlat", &P::Dlat}, {"tau_f", &P::tau_f}, {"tau_s", &P::tau_s},
-      {"g", &P::g_mps2},
+      {"tauf", &P::tau_f}, {"taus", &P::tau_s}, {"g", &P::g_mps2},
   }};
   return kTable;
 }

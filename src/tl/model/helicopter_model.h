@@ -30,13 +30,13 @@ struct HelicopterParams {
   double g_mps2 = 9.81;        // gravity (m/s^2)
 };
 
-// Every scalar of HelicopterParams by its Table I name (tau_f and tau_s for the time constants, g for gravity), so a
+// Every scalar of HelicopterParams by its Table I name (the time constants as tau_f, tau_s or tauf, taus; g for gravity), so a
 // scenario can override each one by name.
 struct NamedParam {
   std::string_view name;
   double HelicopterParams::*member;
 };
-const std::array<NamedParam, 45>& HelicopterParamTable();
+const std::array<NamedParam, 47>& HelicopterParamTable();
 
 // f_u: aerodynamic force per unit mass in body axes (m/s^2).
 Vec3 AeroForcePerMass(const HelicopterParams& p, const Vec3& v_B, const Vec3& w_B, double dped);

@@ -1,0 +1,70 @@
+// The step functions allocate nothing: a counting global operator new around each call.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "tl/config/scenario.h"
+#include "tl/control/hlc.h"
+#include "tl/control/llc.h"
+#include "tl/plant/plant.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+int* volatile g_escape = nullptr;  // keeps the self-check's allocation from being elided
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+template <class F>
+long AllocationsDuring(F&& f) {
+  const long before = g_allocations.load();
+  f();
+  return g_allocations.load() - before;
+}
+
+TEST(NoAllocation, PlantLlcHlcAndRk4) {
+  for (const char* name : {"paper", "paper-literal"}) {
+    const tl::Scenario s = tl::LoadScenario(name);  // loading may allocate; stepping may not
+    tl::StateVec x = tl::InitialState(s);
+    x.segment<3>(tl::idx::kRate) << 0.1, -0.05, 0.02;
+    const tl::DeckState deck = tl::DeckAt(s.ship, 0.3);
+    tl::LowLevelController llc(s.controller);
+    tl::HigherLevelController hlc(s.controller);
+    hlc.Reset({}, deck);
+    const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
+    const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
+    tl::HelicopterEstimate est;
+    est.p_NH_N = tl::PosN(x);
+    est.euler_rad = tl::Euler(x);
+    est.w_NH_H = tl::RateB(x);
+    tl::CableMeasurement meas;
+    tl::AnglesFromUnit(cable.l_B, &meas.alpha_rad, &meas.beta_rad);
+    tl::StateVec xd;
+    const tl::Inputs u{0.01, -0.01, -1.0, -0.04, 60.0};
+    EXPECT_EQ(AllocationsDuring([&] { tl::PlantDerivative(s.plant, x, u, deck.p_NS_N, &xd); }), 0) << name;
+    EXPECT_EQ(AllocationsDuring([&] { tl::Rk4Step(s.plant, s.ship, 0.3, s.sim.dt_s, u, &x); }), 0) << name;
+    EXPECT_EQ(AllocationsDuring([&] { tl::DeckAt(s.ship, 1.7); }), 0) << name;
+    EXPECT_EQ(AllocationsDuring([&] { hlc.Update(est, deck, meas); }), 0) << name;
+    const tl::HlcOutput& h = hlc.output();
+    tl::PositionReference ref;
+    ref.p_N = tl::Vec3(h.x_d_m, h.y_d_m, h.z_d_m);
+    EXPECT_EQ(AllocationsDuring([&] { llc.Update(est, ref, h.dped, h.tension_N, cable.l_B); }), 0) << name;
+  }
+  // The counter itself works.
+  EXPECT_GT(AllocationsDuring([] {
+    g_escape = new int(3);
+    delete g_escape;
+  }), 0);
+}
+
+}  // namespace
