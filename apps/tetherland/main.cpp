@@ -1,5 +1,6 @@
 // tetherland: command line.
-//   tetherland run [SCENARIO] [--out DIR]   run a built-in scenario or a YAML file
+//   tetherland run [SCENARIO] [--out DIR] [--set KEY=VALUE ...]
+//                                           run a built-in scenario or a YAML file
 //   tetherland scenarios [--show NAME]      list the built-ins, or print one's YAML
 // Exit status: 0 when the run was carried out (its status, ok or diverged, is in
 // summary.json), 2 on bad input (one line on stderr naming the file, key or line).
@@ -52,12 +53,12 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());
 }
 
-int Run(const std::string& scenario_arg, std::string out_dir) {
+int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<std::string>& sets) {
   const bool out_given = !out_dir.empty();
   if (!out_given) out_dir = DefaultOutDir(scenario_arg);
   tl::Scenario s;
   try {
-    s = tl::LoadScenario(scenario_arg);
+    s = tl::LoadScenario(scenario_arg, sets);
   } catch (const tl::ConfigError& e) {
     RemoveStaleResults(out_dir);
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -98,6 +99,9 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run a scenario: a built-in name or a YAML file");
   run->add_option("scenario", scenario, "built-in name or YAML file (default: paper)");
   run->add_option("--out", out_dir, "output folder (default: out/<scenario>)");
+  std::vector<std::string> sets;
+  run->add_option("--set", sets, "override a scenario key, KEY=VALUE (repeatable), e.g. controller.h_d_m=2.5")
+      ->take_all();
 
   std::string show;
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
@@ -127,5 +131,5 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  return Run(scenario, out_dir);
+  return Run(scenario, out_dir, sets);
 }

@@ -104,15 +104,59 @@ void ReadController(YamlSection sec, Scenario* s) {
   sec.Finish();
 }
 
+// A copy of n without source marks: an override has no line in the scenario file.
+YAML::Node WithoutMarks(const YAML::Node& n) {
+  if (n.IsScalar()) return YAML::Node(n.Scalar());
+  YAML::Node out(n.Type());
+  if (n.IsSequence()) {
+    for (const YAML::Node& item : n) out.push_back(WithoutMarks(item));
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) out[kv.first.Scalar()] = WithoutMarks(kv.second);
+  }
+  return out;
+}
+
+// Applies one --set override "a.b.c=VALUE" to the document.
+void ApplyOverride(YAML::Node root, const std::string& kv) {
+  const size_t eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + kv + ": expected KEY=VALUE");
+  const std::string key = kv.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = WithoutMarks(YAML::Load(kv.substr(eq + 1)));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + kv + ": malformed value: " + e.msg);
+  }
+  YAML::Node cur = root;
+  size_t start = 0;
+  for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
+    const std::string part = key.substr(start, dot - start);
+    if (part.empty()) throw ConfigError("--set " + kv + ": empty part in key '" + key + "'");
+    if (cur[part] && !cur[part].IsMap()) {
+      throw ConfigError("--set " + kv + ": '" + key.substr(0, dot) + "' is not a section");
+    }
+    if (!cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
+    cur.reset(cur[part]);
+  }
+  if (start == key.size()) throw ConfigError("--set " + kv + ": empty part in key '" + key + "'");
+  cur[key.substr(start)] = value;
+}
+
 }  // namespace
 
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
-                          const std::string& base_dir, const std::string& name) {
+                          const std::string& base_dir, const std::string& name,
+                          const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  if (!overrides.empty()) {
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap()) throw ConfigError(file + ": expected a mapping of keys at the top");
+    for (const std::string& kv : overrides) ApplyOverride(root, kv);
   }
   Scenario s;
   s.name = name;
@@ -176,9 +220,9 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   return s;
 }
 
-Scenario LoadScenario(const std::string& arg) {
+Scenario LoadScenario(const std::string& arg, const std::vector<std::string>& overrides) {
   for (const BuiltinScenario& b : BuiltinScenarios()) {
-    if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name);
+    if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name, overrides);
   }
   const std::filesystem::path path(arg);
   std::ifstream in(path);
@@ -189,7 +233,8 @@ Scenario LoadScenario(const std::string& arg) {
   }
   std::stringstream text;
   text << in.rdbuf();
-  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string());
+  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string(),
+                          overrides);
 }
 
 StateVec InitialState(const Scenario& s) {

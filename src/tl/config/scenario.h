@@ -48,10 +48,14 @@ struct Scenario {
 };
 
 // Parses YAML text; `file` names it in errors, `base_dir` resolves relative paths.
+// Each override "dotted.key=VALUE" (VALUE in YAML: 3, [0, 0, 1], paper) replaces or adds
+// that key before validation, so it is checked exactly like the file.
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
-                          const std::string& base_dir, const std::string& name);
+                          const std::string& base_dir, const std::string& name,
+                          const std::vector<std::string>& overrides = {});
 // A built-in name (see BuiltinScenarios) or a path to a YAML file.
-Scenario LoadScenario(const std::string& name_or_path);
+Scenario LoadScenario(const std::string& name_or_path,
+                      const std::vector<std::string>& overrides = {});
 // The starting state (13-vector) of a scenario.
 StateVec InitialState(const Scenario& s);
 
