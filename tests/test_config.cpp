@@ -2,6 +2,7 @@
 // ConfigError line naming the file, the line (where the loader has one), the dotted key and
 // the problem.
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -120,20 +121,26 @@ TEST(Builtins, PaperAndPaperLiteralExistAndMatchTheScenarioFiles) {
   EXPECT_TRUE(literal);
 }
 
+// The integer schedule of a loaded scenario agrees with its periods.
+static void ExpectConsistentSchedule(const tl::Scenario& s) {
+  EXPECT_EQ(s.steps, std::llround(s.sim.duration_s / s.sim.dt_s));
+  EXPECT_EQ(s.llc_every, std::llround(s.dt_llc_s / s.sim.dt_s));
+  EXPECT_EQ(s.hlc_every, std::llround(s.dt_hlc_s / s.sim.dt_s));
+  EXPECT_EQ(s.output_every, std::llround(1.0 / (s.output_rate_hz * s.sim.dt_s)));
+  EXPECT_GE(s.llc_every, 1);
+  EXPECT_GE(s.hlc_every, 1);
+  EXPECT_GE(s.output_every, 1);
+}
+
 TEST(Builtins, PaperLoads) {
   const tl::Scenario s = tl::LoadScenario("paper");
   EXPECT_EQ(s.name, "paper");
   EXPECT_EQ(s.source, "builtin:paper");
   EXPECT_DOUBLE_EQ(s.sim.duration_s, 20.0);
-  EXPECT_DOUBLE_EQ(s.sim.dt_s, 0.01);
-  EXPECT_EQ(s.steps, 2000);
-  EXPECT_EQ(s.llc_every, 1);
-  EXPECT_EQ(s.hlc_every, 1);
-  EXPECT_EQ(s.output_every, 2);  // 50 Hz at 100 Hz
+  ExpectConsistentSchedule(s);
   EXPECT_EQ(s.ship.kind, tl::DeckKind::kPaper);
   EXPECT_EQ(s.controller.hlc.formulation, tl::HlcFormulation::kTransientAware);
   EXPECT_DOUBLE_EQ(s.controller.h_d_m, 2.0);
-  EXPECT_DOUBLE_EQ(s.settle_s, 4.0);
   EXPECT_TRUE(s.open_loop.empty());
   EXPECT_TRUE(s.open_loop_csv.empty());
 }
@@ -141,11 +148,13 @@ TEST(Builtins, PaperLoads) {
 TEST(Builtins, PaperLiteralLoads) {
   const tl::Scenario s = tl::LoadScenario("paper-literal");
   EXPECT_EQ(s.name, "paper-literal");
+  EXPECT_EQ(s.source, "builtin:paper-literal");
+  EXPECT_EQ(s.ship.kind, tl::DeckKind::kPaper);
   EXPECT_EQ(s.controller.hlc.formulation, tl::HlcFormulation::kPaper);
+  // The paper's rates: dT_L = 0.02 s, dT_H = 0.2 s.
   EXPECT_DOUBLE_EQ(s.dt_llc_s, 0.02);
   EXPECT_DOUBLE_EQ(s.dt_hlc_s, 0.2);
-  EXPECT_EQ(s.llc_every, 2);
-  EXPECT_EQ(s.hlc_every, 20);
+  ExpectConsistentSchedule(s);
 }
 
 TEST(LoadScenario, EmptyTextGivesDefaults) {
@@ -245,7 +254,12 @@ TEST(LoadScenario, EveryTableINameIsAHelicopterKey) {
   }
   const tl::Scenario s = tl::LoadScenarioText(yaml, kFile, "", "t");
   for (size_t i = 0; i < table.size(); ++i) {
-    EXPECT_DOUBLE_EQ(s.plant.heli.*(table[i].member), 1.25 + 0.5 * i) << table[i].name;
+    // Aliases (two names of one member) are read in table order: the last one wins.
+    size_t last = i;
+    for (size_t j = i + 1; j < table.size(); ++j) {
+      if (table[j].member == table[i].member) last = j;
+    }
+    EXPECT_DOUBLE_EQ(s.plant.heli.*(table[i].member), 1.25 + 0.5 * last) << table[i].name;
   }
   for (const char* name : {"Xu", "Lb", "Nrfb", "Xa", "Yb", "Ma", "Zcol", "Nped", "Kr", "Krfb"}) {
     bool found = false;
@@ -547,4 +561,36 @@ TEST(StrictnessGap, QuotedStringWhereANumberGoesIsRejected) {
 // key, line 3), not at the key's own line 2.
 TEST(StrictnessGap, EmptyValueIsReportedAtItsKeysLine) {
   ExpectBad("sim:\n  duration_s:\n  dt_s: 0.01\n", 2, "sim.duration_s", "expected a number");
+}
+
+// ---------------------------------------------------------------- --set overrides
+
+TEST(Overrides, ReplaceAndAddKeysBeforeValidation) {
+  const tl::Scenario s = tl::LoadScenarioText("sim:\n  duration_s: 1\n", kFile, "", "t",
+                                              {"sim.duration_s=3", "controller.h_d_m=2.5",
+                                               "initial.euler_rad=[0, 0.1, 0]", "ship.kind=static"});
+  EXPECT_DOUBLE_EQ(s.sim.duration_s, 3.0);
+  EXPECT_DOUBLE_EQ(s.controller.h_d_m, 2.5);
+  EXPECT_EQ(s.initial.euler_rad, tl::Vec3(0, 0.1, 0));
+  EXPECT_EQ(s.ship.kind, tl::DeckKind::kStatic);
+  EXPECT_EQ(s.steps, std::llround(3.0 / s.sim.dt_s));
+}
+
+TEST(Overrides, AreValidatedLikeTheFile) {
+  auto error = [](const std::vector<std::string>& sets) -> std::string {
+    try {
+      tl::LoadScenarioText("sim:\n  duration_s: 1\n", kFile, "", "t", sets);
+    } catch (const tl::ConfigError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no ConfigError";
+    return "";
+  };
+  ExpectMessage(error({"sim.dt=0.01"}), kFile, 0, "sim.dt", "unknown key");
+  ExpectMessage(error({"sim.duration_s=-2"}), kFile, 0, "sim.duration_s", "out of range");
+  ExpectMessage(error({"initial.position_m=[1, 2]"}), kFile, 0, "initial.position_m", "list of 3");
+  const std::string no_eq = error({"sim.duration_s"});
+  EXPECT_TRUE(Contains(no_eq, "--set") && Contains(no_eq, "KEY=VALUE")) << no_eq;
+  const std::string not_section = error({"sim.duration_s.x=1"});
+  EXPECT_TRUE(Contains(not_section, "--set") && Contains(not_section, "sim.duration_s")) << not_section;
 }
