@@ -54,8 +54,8 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
 }
 
 int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<std::string>& sets) {
-  const bool out_given = !out_dir.empty();
-  if (!out_given) out_dir = DefaultOutDir(scenario_arg);
+  // The same folder on the error path and the success path: out/<name or file stem>.
+  if (out_dir.empty()) out_dir = DefaultOutDir(scenario_arg);
   tl::Scenario s;
   try {
     s = tl::LoadScenario(scenario_arg, sets);
@@ -64,7 +64,6 @@ int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
   }
-  if (!out_given) out_dir = (fs::path("out") / s.name).string();
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   RemoveStaleResults(out_dir);
@@ -109,9 +108,14 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    // One line, like every other bad input.
+    std::fprintf(stderr, "error: %s (see tetherland --help)\n", e.what());
+    return kExitBadInput;
   }
 
   if (*list) {

@@ -18,7 +18,7 @@ long long TicksOf(const YamlSection& sec, const char* key, double period_s, doub
   if (r < 1.0 || std::abs(n - r) > 1e-9 * std::max(1.0, r)) {
     std::ostringstream s;
     s << "period " << period_s << " s is not a whole multiple of sim.dt_s = " << dt_s << " s";
-    sec.Fail(YAML::Node(), sec.KeyPath(key), s.str());
+    sec.FailAtKey(key, s.str());
   }
   return static_cast<long long>(r);
 }
@@ -54,7 +54,7 @@ void ReadShip(YamlSection sec, DeckMotionParams* ship) {
     }
   } else if (ms.Has("surge") || ms.Has("sway") || ms.Has("heave") || ms.Has("roll") ||
              ms.Has("pitch") || ms.Has("yaw")) {
-    sec.Fail(YAML::Node(), sec.KeyPath("multisine"), "given, but ship.kind is '" + kind + "', not 'multisine'");
+    sec.FailAtKey("multisine", "given, but ship.kind is '" + kind + "', not 'multisine'");
   } else {
     *ship = kind == "static" ? DeckMotionParams{DeckKind::kStatic, {}} : PaperDeckMotion();
   }
@@ -94,12 +94,12 @@ void ReadController(YamlSection sec, Scenario* s) {
   lim.Number("dped_max", &L.dped_max);
   lim.Number("tension_min_N", &L.tension_min_N, Range::NonNegative());
   lim.Number("tension_max_N", &L.tension_max_N, Range::NonNegative());
-  if (L.dcol_min > L.dcol_max) lim.Fail(YAML::Node(), lim.KeyPath("dcol_min"), "must be <= dcol_max");
-  if (L.dped_min > L.dped_max) lim.Fail(YAML::Node(), lim.KeyPath("dped_min"), "must be <= dped_max");
-  if (L.tension_min_N > L.tension_max_N) lim.Fail(YAML::Node(), lim.KeyPath("tension_min_N"), "must be <= tension_max_N");
+  if (L.dcol_min > L.dcol_max) lim.FailAtKey("dcol_min", "must be <= dcol_max");
+  if (L.dped_min > L.dped_max) lim.FailAtKey("dped_min", "must be <= dped_max");
+  if (L.tension_min_N > L.tension_max_N) lim.FailAtKey("tension_min_N", "must be <= tension_max_N");
   lim.Finish();
   if (c.hlc.tension_pref_N < L.tension_min_N || c.hlc.tension_pref_N > L.tension_max_N) {
-    sec.Fail(YAML::Node(), sec.KeyPath("tension_pref_N"), "must lie within the tension limits");
+    sec.FailAtKey("tension_pref_N", "must lie within the tension limits");
   }
   sec.Finish();
 }
@@ -196,7 +196,11 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
     std::filesystem::path p(s.open_loop_csv);
     if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
     s.open_loop_csv = p.string();
-    s.open_loop = LoadInputsCsv(s.open_loop_csv);
+    try {
+      s.open_loop = LoadInputsCsv(s.open_loop_csv);
+    } catch (const ConfigError& e) {
+      ol.FailAtKey("inputs_csv", e.what());
+    }
   }
 
   YamlSection out = top.Child("output");
@@ -210,13 +214,12 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   // Integer schedule: every period a whole number of plant steps.
   s.steps = static_cast<long long>(std::llround(s.sim.duration_s / s.sim.dt_s));
   if (std::abs(s.steps * s.sim.dt_s - s.sim.duration_s) > 1e-9 * s.sim.duration_s) {
-    sim.Fail(YAML::Node(), "sim.duration_s", "must be a whole multiple of sim.dt_s");
+    sim.FailAtKey("duration_s", "must be a whole multiple of sim.dt_s");
   }
-  YamlSection ctrl(YAML::Node(), "controller", &file);
+  const YamlSection ctrl = top.Child("controller");
   s.llc_every = TicksOf(ctrl, "dt_llc_s", s.dt_llc_s, s.sim.dt_s);
   s.hlc_every = TicksOf(ctrl, "dt_hlc_s", s.dt_hlc_s, s.sim.dt_s);
-  YamlSection outs(YAML::Node(), "output", &file);
-  s.output_every = TicksOf(outs, "rate_hz", 1.0 / s.output_rate_hz, s.sim.dt_s);
+  s.output_every = TicksOf(out, "rate_hz", 1.0 / s.output_rate_hz, s.sim.dt_s);
   return s;
 }
 

@@ -48,10 +48,16 @@ class YamlSection {
   // Throws on the first key that no reader asked for.
   void Finish() const;
 
+  // Throws ConfigError "file:line: key: what", the line from `at` when it has one.
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& what) const;
+  // Fails at the line of `key` in this section (no line when the key came from --set).
+  [[noreturn]] void FailAtKey(const char* key, const std::string& what) const;
   std::string KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   const std::string& file() const { return *file_; }
-  double ToNumber(const YAML::Node& n, const std::string& key, Range range) const;
+  // The key's own node (for its line), or an empty node when absent.
+  YAML::Node KeyNode(const char* key) const;
+  // value as a number in range; errors are reported at `at`.
+  double ToNumber(const YAML::Node& value, const YAML::Node& at, const std::string& key, Range range) const;
 
  private:
   YAML::Node node_;

@@ -184,11 +184,9 @@ nlohmann::json WindowJson(const WindowMetrics& m) {
                               {"theta", val(m.max_abs_att_err_rad[1] * kDeg)},
                               {"psi", val(m.max_abs_att_err_rad[2] * kDeg)}};
   nlohmann::json inputs, sats;
-  for (int i = 0; i < 5; ++i) {
-    if (m.samples > 0) inputs[kInputNames[i]] = {{"min", m.input_min[i]}, {"max", m.input_max[i]}};
-  }
+  for (int i = 0; i < 5; ++i) inputs[kInputNames[i]] = {{"min", val(m.input_min[i])}, {"max", val(m.input_max[i])}};
   for (int i = 0; i < 6; ++i) sats[kSaturationNames[i]] = m.saturations[i];
-  j["inputs"] = m.samples > 0 ? inputs : nlohmann::json::object();
+  j["inputs"] = inputs;
   j["hlc"] = {{"solves", m.hlc_solves}, {"failures", m.hlc_failures},
               {"max_residual", m.hlc_max_residual_Nm}, {"max_iterations", m.hlc_max_iterations}};
   j["saturations"] = sats;
