@@ -6,6 +6,8 @@
 //    with weight rho, and a preference p that picks one point of a redundant set.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/QR>
@@ -111,20 +113,34 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A, const Eigen::Matr
   return ActiveSetBox<N>(DenseBoxLsq<M, N>{A, b}, lo, hi, x, max_iterations);
 }
 
-// Penalised least-norm problem. On a free set F the minimiser has the closed form
-// x_F = p_F + W_F^-2 J_F^T S^-1 (r' - J_F p_F), S = J_F W_F^-2 J_F^T + I / rho (K x K),
-// where r' is r less the held columns' part: a K x K solve that stays well conditioned
-// however large rho is against W (Woodbury identity of the stacked problem).
+// Penalised problem. On a free set F of at least K variables the minimiser has the
+// closed form x_F = p_F + W_F^-2 J_F^T S^-1 (r' - J_F p_F), S = J_F W_F^-2 J_F^T + I/rho,
+// a K x K solve (Woodbury identity of the stacked problem), where r' is r less the held
+// columns' part. With fewer than K free variables S is rank-deficient but for I/rho and
+// that form loses digits, so the stacked least squares [sqrt(rho) J_F; W] x ~
+// [sqrt(rho) r'; W p] is solved by fixed-size Householder QR instead, each held variable
+// pinned by its own W row (full column rank whatever the free set).
 template <int K, int N>
 struct PenalizedBoxLsq {
   using VecN = Eigen::Matrix<double, N, 1>;
   using VecK = Eigen::Matrix<double, K, 1>;
   const Eigen::Matrix<double, K, N>& J;
   const VecK& r;
-  const VecN& w;  // diagonal of W
+  const VecN& w;  // diagonal of W, > 0
   const VecN& p;
   double rho;
+
   VecN SolveFree(const int* bound, const VecN& x) const {
+    int nfree = 0;
+    for (int i = 0; i < N; ++i) nfree += bound[i] == 0;
+    return nfree >= K ? SolveWoodbury(bound, x) : SolveStackedQr(bound, x);
+  }
+  VecN Gradient(const VecN& x) const {
+    return rho * J.transpose() * (J * x - r) + w.cwiseProduct(w).cwiseProduct(x - p);
+  }
+
+ private:
+  VecN SolveWoodbury(const int* bound, const VecN& x) const {
     VecK rhs = r;
     Eigen::Matrix<double, K, K> S = Eigen::Matrix<double, K, K>::Identity() / rho;
     VecN winv2 = VecN::Zero();
@@ -144,8 +160,26 @@ struct PenalizedBoxLsq {
     }
     return z;
   }
-  VecN Gradient(const VecN& x) const {
-    return rho * J.transpose() * (J * x - r) + w.cwiseProduct(w).cwiseProduct(x - p);
+  VecN SolveStackedQr(const int* bound, const VecN& x) const {
+    const double sr = std::sqrt(rho);
+    Eigen::Matrix<double, K + N, N> A = Eigen::Matrix<double, K + N, N>::Zero();
+    Eigen::Matrix<double, K + N, 1> b;
+    b.template head<K>() = sr * r;
+    for (int i = 0; i < N; ++i) {
+      A(K + i, i) = w[i];
+      if (bound[i] == 0) {
+        A.col(i).template head<K>() = sr * J.col(i);
+        b[K + i] = w[i] * p[i];
+      } else {
+        b.template head<K>() -= sr * J.col(i) * x[i];
+        b[K + i] = w[i] * x[i];
+      }
+    }
+    VecN z = Eigen::HouseholderQR<Eigen::Matrix<double, K + N, N>>(A).solve(b);
+    for (int i = 0; i < N; ++i) {
+      if (bound[i] != 0) z[i] = x[i];
+    }
+    return z;
   }
 };
 
