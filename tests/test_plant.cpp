@@ -427,6 +427,8 @@ void CheckDeckAgainstFiniteDifferences(const tl::DeckMotionParams& p) {
   const double tol_acc = 2 * (h * h / 6 * d4 + 4e-16 * amp / h);
   for (double t = 0.0; t < 20.0; t += 0.37) {
     const tl::DeckState a = tl::DeckAt(p, t - h), b = tl::DeckAt(p, t + h), c = tl::DeckAt(p, t);
+    // The plant's anchor-only evaluation is the same pose (same sums: rounding of ~1 m).
+    EXPECT_LT((tl::DeckAnchorAt(p, t) - c.p_NS_N).norm(), 1e-14) << "t " << t;
     const Vec3 v_fd = (b.p_NS_N - a.p_NS_N) / (2 * h);
     const Vec3 acc_fd = (b.v_NS_N - a.v_NS_N) / (2 * h);
     const Vec3 er_fd = (b.euler_rad - a.euler_rad) / (2 * h);
@@ -486,4 +488,5 @@ TEST(Deck, StaticIsAtRestWhateverTheTerms) {
   EXPECT_EQ(d.p_NS_N.norm() + d.v_NS_N.norm() + d.a_NS_N.norm() + d.euler_rad.norm() +
                 d.euler_rate_radps.norm() + d.euler_acc_radps2.norm(),
             0.0);  // exact zeros by construction
+  EXPECT_EQ(tl::DeckAnchorAt(p, 0.5).norm(), 0.0);
 }
