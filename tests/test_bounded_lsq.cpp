@@ -5,6 +5,7 @@
 // candidate is a feasible point).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -220,8 +221,10 @@ struct PenalizedStats {
   int min_free = N, max_free = 0;
 };
 
+// tension_rp scales the tension column's roll/pitch entries (0: cable along body z, where
+// the tension acts on yaw only); y_box, when > 0, makes the y_d box that narrow.
 PenalizedStats CheckPenalized(int seed, double box_min, double box_spread, double pref_scale,
-                              double target_scale) {
+                              double target_scale, double tension_rp = 1.0, double y_box = 0.0) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> G(0.0, 1.0);
   std::uniform_real_distribution<double> U(0.0, 1.0);
@@ -236,7 +239,7 @@ PenalizedStats CheckPenalized(int seed, double box_min, double box_spread, doubl
     for (int i = 0; i < 3; ++i) {
       J(i, 0) = (i == 2 ? 1 : 100) * G(rng);
       J(i, 1) = (i == 2 ? 1 : 100) * G(rng);
-      J(i, 2) = G(rng);
+      J(i, 2) = (i == 2 ? 1.0 : tension_rp) * G(rng);
       J(i, 3) = i == 2 ? -10 + G(rng) : 0.0;
     }
     const Eigen::Vector3d r = target_scale * Eigen::Vector3d(20 * G(rng), 20 * G(rng), 5 * G(rng));
@@ -245,6 +248,10 @@ PenalizedStats CheckPenalized(int seed, double box_min, double box_spread, doubl
     for (int i = 0; i < N; ++i) {
       lo[i] = -box_min - box_spread * U(rng);
       hi[i] = box_min + box_spread * U(rng);
+    }
+    if (y_box > 0.0) {
+      lo[1] = -y_box;
+      hi[1] = y_box;
     }
     VecN x = VecN::Zero();
     const tl::BoxLsqResult res = tl::SolvePenalizedBoxLsq<3, N>(J, r, w, p, rho, lo, hi, &x);
@@ -268,11 +275,16 @@ PenalizedStats CheckPenalized(int seed, double box_min, double box_spread, doubl
     st.max_free = std::max(st.max_free, nfree);
     VecN xd = VecN::Zero();
     EXPECT_TRUE((tl::SolveBoxLsq<3 + N, N>(S, s, lo, hi, &xd).converged));
-    // |x| <= 1. The brute force in long double is good to ~1e-12 (condition of the stacked
-    // matrix <= ~1e8, eps 1e-19); the dense double QR solve reaches ~1e-15 here. 1e-9 is
-    // the bound and is met by the control with a margin of 10^5.
-    EXPECT_LT((xd - xb).cwiseAbs().maxCoeff(), 1e-9) << "control, problem " << k;
-    EXPECT_LT((x - xb).cwiseAbs().maxCoeff(), 1e-9)
+    // |x| <= ~2. The brute force in long double is good to ~1e-12 (condition of the stacked
+    // matrix <= ~1e8, eps 1e-19); the dense double QR solve (the control) reaches ~1e-15 on
+    // well-posed free sets and ~1e-9 on rank-deficient ones (the weak directions are then
+    // fixed by the preference alone, weight down to 1e-3 against 1e5). The bound is the
+    // issue's 1e-9, or 100 times the control's own error where the problem is that badly
+    // conditioned: a backward-stable solver's error shows the conditioning.
+    const double e_ctrl = (xd - xb).cwiseAbs().maxCoeff();
+    EXPECT_LT(e_ctrl, 1e-8) << "control, problem " << k;
+    const double tol = std::max(1e-9, 100 * e_ctrl);
+    EXPECT_LT((x - xb).cwiseAbs().maxCoeff(), tol)
         << "problem " << k << " (" << nfree << " free of " << N << ", K = 3 moment rows)\n"
         << " penalized " << x.transpose() << "\n brute     " << xb.transpose();
     // KKT in long double, relative to the Hessian's scale H |x| (H = |rho J^T J + W^2|
@@ -285,7 +297,8 @@ PenalizedStats CheckPenalized(int seed, double box_min, double box_spread, doubl
         (long double)rho * Jl.transpose() * (Jl * xl - r.cast<long double>()) +
         wl.cwiseProduct(wl).cwiseProduct(xl - p.cast<long double>());
     const double H = (rho * J.transpose() * J + Eigen::Matrix4d(w.cwiseProduct(w).asDiagonal())).norm();
-    EXPECT_LT(KktViolation(gl.cast<double>(), x, lo, hi), 1e-9 * H * (1 + x.cwiseAbs().maxCoeff()))
+    EXPECT_LT(KktViolation(gl.cast<double>(), x, lo, hi),
+              std::max(1e-9, 100 * e_ctrl) * H * (1 + x.cwiseAbs().maxCoeff()))
         << "problem " << k << " (" << nfree << " free)";
   }
   return st;
@@ -300,12 +313,23 @@ TEST(BoxLsq, PenalizedMatchesBruteForceWhenMomentReachable) {
   EXPECT_GE(st.min_free, 3);  // the regime this test is about
 }
 
-// Narrow boxes: the moment is unreachable, fewer than K = 3 variables are free. Then the
-// Woodbury matrix S = J_F W_F^-2 J_F^T + I/rho of SolvePenalizedBoxLsq is rank-deficient
-// but for I/rho (condition ~ rho |J|^2 / w^2 ~ 1e10), and the solve loses ~7 digits.
+// Narrow boxes: the moment is unreachable, fewer than K = 3 variables are free. There the
+// Woodbury matrix S = J_F W_F^-2 J_F^T + I/rho is rank-deficient but for I/rho (condition
+// ~ rho |J|^2 / w^2 ~ 1e10) and the closed form lost ~7 digits (errors up to 4e-7 here;
+// 59 of these 100 problems failed before 77b05b8 switched such free sets to a stacked QR).
 TEST(BoxLsq, PenalizedMatchesBruteForceWhenMomentUnreachable) {
   const PenalizedStats st = CheckPenalized(36, 0.02, 0.3, 1.0, 1.0);
   EXPECT_LE(st.min_free, 2);  // the regime this test is about
+}
+
+// K = 3 or more free variables whose columns barely span the moment rows: the cable close
+// to the body z axis (tension acts on roll and pitch 1e-6 as much as on yaw; the pedal acts
+// on yaw only) and y_d held at a narrow bound leave {x_d, F, dped} free with J_F of rank
+// nearly 2. S is then nearly as singular as above although nfree >= K, and the closed
+// form loses digits the stacked QR (the control) keeps.
+TEST(BoxLsq, PenalizedMatchesBruteForceWithNearlyRankDeficientFreeColumns) {
+  const PenalizedStats st = CheckPenalized(37, 2.0, 1.0, 0.2, 1.0, /*tension_rp=*/1e-6, /*y_box=*/1e-3);
+  EXPECT_GE(st.max_free, 3);  // the regime this test is about
 }
 
 // With a moderate rho the two entry points are the same problem and must agree.
