@@ -219,6 +219,8 @@ TEST(Hlc, UnreachableMomentIsReportedUnmet) {
 // 40..60 N, roll and pitch errors of 10-30 deg. Every case has no solution in the box (the
 // residual stays > 10 N m), so every case must end as kUnmet once the step vanishes, well
 // within max_iterations (20): the problem is affine, so after the first step nothing moves.
+// (Before 77b05b8 one of these 32 ended kNotConverged: SolvePenalizedBoxLsq lost ~7 digits
+// with fewer than 3 free unknowns, and the step never fell below the HLC's 1e-12.)
 TEST(Hlc, UnreachableMomentIsReportedUnmetAcrossCases) {
   tl::ControllerParams cp = Params();
   cp.hlc.max_setpoint_offset_m = 0.0;
@@ -244,6 +246,48 @@ TEST(Hlc, UnreachableMomentIsReportedUnmetAcrossCases) {
     }
   }
   EXPECT_EQ(unmet, cases);
+}
+
+// 4b''. Unreachable demands with the cable along the body z axis (the helicopter hangs
+// straight "above" the anchor in its own axes): the tension then acts on yaw only (through
+// dcol), like the pedal. Set-points within 1 cm of the helicopter, roll errors up to 30 deg.
+// The transient-aware model is affine, so the solve is one bounded least-squares problem:
+// each case must end kMet (residual within 1e-6 N m) or kUnmet, never kNotConverged.
+TEST(Hlc, UnreachableMomentWithCableAlongBodyZIsReportedUnmet) {
+  tl::ControllerParams cp = Params();
+  cp.hlc.max_setpoint_offset_m = 0.01;
+  int unmet = 0, bad = 0;
+  for (double t : {0.1, 0.8, 1.7}) {
+    for (double roll = -30.0; roll <= 30.0; roll += 5.0) {
+      for (double pitch = -4.0; pitch <= 4.0; pitch += 2.0) {
+        Scene s;
+        s.deck = tl::DeckAt(tl::PaperDeckMotion(), t);
+        s.est.euler_rad = s.deck.euler_rad + Vec3(roll, pitch, 3.0) * kDeg;
+        s.est.v_NH_N = Vec3(0.2, -0.1, 0.05);
+        s.est.w_NH_H = Vec3(0.05, -0.04, 0.02);
+        const Mat3 R = tl::RotationFromEuler(s.est.euler_rad);
+        s.est.p_NH_N = s.deck.p_NS_N - R * (cp.model.r_HC_H + Vec3(0.0, 0.0, 1.5));
+        s.cable = tl::ComputeCable(cp.model, s.est.p_NH_N, R, s.deck.p_NS_N);
+        s.meas.length_m = s.cable.length_m;
+        tl::AnglesFromUnit(s.cable.l_B, &s.meas.alpha_rad, &s.meas.beta_rad);
+        ASSERT_LT((s.cable.l_B - Vec3::UnitZ()).norm(), 1e-12);  // the geometry intended
+        tl::HigherLevelController hlc(cp);
+        hlc.Reset(s.est, s.deck);
+        ASSERT_TRUE(hlc.Update(s.est, s.deck, s.meas));
+        const tl::HlcOutput& o = hlc.output();
+        ExpectWithinBounds(cp, s.est, o);
+        const bool ok = (o.status == tl::HlcStatus::kMet && o.residual_Nm <= cp.hlc.residual_tol_Nm) ||
+                        (o.status == tl::HlcStatus::kUnmet && o.residual_Nm > cp.hlc.residual_tol_Nm);
+        unmet += o.status == tl::HlcStatus::kUnmet;
+        bad += !ok;
+        EXPECT_TRUE(ok) << "t " << t << " roll " << roll << " pitch " << pitch << ": "
+                        << tl::ToString(o.status) << " after " << o.iterations << " iterations, residual "
+                        << o.residual_Nm << " N m";
+      }
+    }
+  }
+  EXPECT_GT(unmet, 100);  // the regime this test is about (195 cases in all)
+  EXPECT_EQ(bad, 0);
 }
 
 // 4c. The redundant unknown follows its preference: a higher tension_pref_N gives a
