@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/inputs_csv.h"
 #include "tl/config/scenario.h"
@@ -22,29 +24,7 @@ namespace {
 
 constexpr const char* kFile = "scen.yaml";
 
-// A fresh, empty folder under the system temp folder, removed at destruction.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "tl_test_config_XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
- private:
-  fs::path path_;
-};
+using tl::testing::TempDir;
 
 bool Contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
 
