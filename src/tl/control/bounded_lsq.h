@@ -113,13 +113,13 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A, const Eigen::Matr
   return ActiveSetBox<N>(DenseBoxLsq<M, N>{A, b}, lo, hi, x, max_iterations);
 }
 
-// Penalised problem. On a free set F of at least K variables the minimiser has the
-// closed form x_F = p_F + W_F^-2 J_F^T S^-1 (r' - J_F p_F), S = J_F W_F^-2 J_F^T + I/rho,
-// a K x K solve (Woodbury identity of the stacked problem), where r' is r less the held
-// columns' part. With fewer than K free variables S is rank-deficient but for I/rho and
-// that form loses digits, so the stacked least squares [sqrt(rho) J_F; W] x ~
-// [sqrt(rho) r'; W p] is solved by fixed-size Householder QR instead, each held variable
-// pinned by its own W row (full column rank whatever the free set).
+// Penalised problem. On a free set F the minimiser has the closed form
+// x_F = p_F + W_F^-2 J_F^T S^-1 (r' - J_F p_F), S = J_F W_F^-2 J_F^T + I/rho, a K x K
+// solve (Woodbury identity of the stacked problem), where r' is r less the held columns'
+// part. When J_F has rank below K (fewer than K free variables, or dependent columns) S is
+// held up only by I/rho and that form loses digits; then the stacked least squares
+// [sqrt(rho) J_F; W] x ~ [sqrt(rho) r'; W p] is solved by fixed-size Householder QR
+// instead, each held variable pinned by its own W row (full column rank always).
 template <int K, int N>
 struct PenalizedBoxLsq {
   using VecN = Eigen::Matrix<double, N, 1>;
@@ -131,16 +131,17 @@ struct PenalizedBoxLsq {
   double rho;
 
   VecN SolveFree(const int* bound, const VecN& x) const {
-    int nfree = 0;
-    for (int i = 0; i < N; ++i) nfree += bound[i] == 0;
-    return nfree >= K ? SolveWoodbury(bound, x) : SolveStackedQr(bound, x);
+    VecN z;
+    return SolveWoodbury(bound, x, &z) ? z : SolveStackedQr(bound, x);
   }
   VecN Gradient(const VecN& x) const {
     return rho * J.transpose() * (J * x - r) + w.cwiseProduct(w).cwiseProduct(x - p);
   }
 
  private:
-  VecN SolveWoodbury(const int* bound, const VecN& x) const {
+  // False (z untouched) when S is too ill-conditioned for the closed form.
+  bool SolveWoodbury(const int* bound, const VecN& x, VecN* z) const {
+    constexpr double kMinRcond = 1e-6;  // error ~ eps / rcond: ~1e-10 at the limit
     VecK rhs = r;
     Eigen::Matrix<double, K, K> S = Eigen::Matrix<double, K, K>::Identity() / rho;
     VecN winv2 = VecN::Zero();
@@ -153,12 +154,14 @@ struct PenalizedBoxLsq {
         rhs -= J.col(i) * x[i];
       }
     }
-    const VecK y = S.ldlt().solve(rhs);
-    VecN z = x;
+    const Eigen::LDLT<Eigen::Matrix<double, K, K>> ldlt(S);
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() >= kMinRcond)) return false;
+    const VecK y = ldlt.solve(rhs);
+    *z = x;
     for (int i = 0; i < N; ++i) {
-      if (bound[i] == 0) z[i] = p[i] + winv2[i] * J.col(i).dot(y);
+      if (bound[i] == 0) (*z)[i] = p[i] + winv2[i] * J.col(i).dot(y);
     }
-    return z;
+    return true;
   }
   VecN SolveStackedQr(const int* bound, const VecN& x) const {
     const double sr = std::sqrt(rho);

@@ -1,6 +1,7 @@
 #include "tl/control/hlc.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "tl/control/bounded_lsq.h"
@@ -19,6 +20,7 @@ constexpr double kMomentScale_Nm = 10.0;
 constexpr double kMomentWeight = 1e6;     // penalty on the moment against the preference
 constexpr double kDpedWeight = 1e-6;      // makes dped's preference (stay put) well posed
 constexpr double kStepTol = 1e-12;        // scaled step size that ends Gauss-Newton
+constexpr double kStallRatio = 0.9;       // residual kept from one iteration to the next: stalled
 
 // Everything the moment model needs at one HLC update, computed once.
 struct MomentContext {
@@ -149,6 +151,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   const bool affine = h.formulation == HlcFormulation::kTransientAware;
   out_.status = HlcStatus::kNotConverged;
   Eigen::Matrix<double, 3, 4> Jm;
+  double prev_res_Nm = std::numeric_limits<double>::infinity();
   int it = 0;
   for (it = 1; it <= h.max_iterations; ++it) {
     // Jacobian of the scaled moment in the scaled unknowns. The transient-aware model
@@ -181,10 +184,13 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
       out_.status = HlcStatus::kMet;
       break;
     }
-    if (dy.norm() < kStepTol) {
+    // Settled, or stalled: a reachable moment shrinks the residual by orders of magnitude
+    // each iteration (the shifted target), an unreachable one hardly at all.
+    if (dy.norm() < kStepTol || res_Nm > kStallRatio * prev_res_Nm) {
       out_.status = res_Nm <= h.residual_tol_Nm ? HlcStatus::kMet : HlcStatus::kUnmet;
       break;
     }
+    prev_res_Nm = res_Nm;
     shift -= r;
   }
 

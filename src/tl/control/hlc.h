@@ -9,10 +9,13 @@
 //  - kTransientAware: the moment model is the LLC law itself at the current state and
 //    measured cable direction, so (x_d, y_d) act through v1, v2 at once: solving it is an
 //    exact attitude feedback linearisation through (x_d, y_d, F, dped).
-// The solve is a bounded least-squares problem (Gauss-Newton over SolveBoxLsq) with the
-// moment as a hard target (penalty with a shifted target, so a reachable moment is met
-// exactly) and a soft preference that picks one point of the redundant solution set:
-// set-points at the deck anchor, tension at tension_pref_N. Warm-started.
+// The solve is a bounded least-squares problem (Gauss-Newton over SolvePenalizedBoxLsq)
+// with the moment as a stiff target (weight 1e6 against the preference; a shifted target
+// over iterations removes the penalty's bias, so a reachable moment is met to well inside
+// residual_tol_Nm, about 3e-8 N m in the paper case) and a soft preference that picks one
+// point of the redundant solution set: set-points at the deck anchor, tension at
+// tension_pref_N. It ends kMet within residual_tol_Nm, kUnmet when the residual stops
+// shrinking above it (an unreachable moment), kNotConverged at max_iterations. Warm-started.
 #pragma once
 
 #include "tl/control/controller_types.h"

@@ -27,8 +27,9 @@ inline constexpr std::array<const char*, kNumDeckDof> kDeckDofNames = {
 // paper: heave 0.2 sin(pi t) m, roll and pitch 5 deg sin(pi t), yaw 0 (section IV).
 // multisine: per degree of freedom a sum of SineTerm; surge/sway/heave move the anchor
 // along N's axes, roll/pitch/yaw are the deck's ZYX Euler angles.
+// A default-constructed value is the static deck; PaperDeckMotion() gives the paper's.
 struct DeckMotionParams {
-  DeckKind kind = DeckKind::kPaper;
+  DeckKind kind = DeckKind::kStatic;
   std::array<std::vector<SineTerm>, kNumDeckDof> terms;
 };
 
