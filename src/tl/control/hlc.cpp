@@ -1,7 +1,6 @@
 #include "tl/control/hlc.h"
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "tl/control/bounded_lsq.h"
@@ -20,7 +19,8 @@ constexpr double kMomentScale_Nm = 10.0;
 constexpr double kMomentWeight = 1e6;     // penalty on the moment against the preference
 constexpr double kDpedWeight = 1e-6;      // makes dped's preference (stay put) well posed
 constexpr double kStepTol = 1e-12;        // scaled step size that ends Gauss-Newton
-constexpr double kStallRatio = 0.9;       // residual kept from one iteration to the next: stalled
+constexpr double kStallRatio = 0.999;     // an iterate must cut the best residual by 0.1%...
+constexpr int kStallIterations = 3;       // ...within this many iterations, or it has stalled
 
 // Everything the moment model needs at one HLC update, computed once.
 struct MomentContext {
@@ -143,15 +143,17 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   const Vec4 wsqrt(std::sqrt(h.weight_x_d), std::sqrt(h.weight_y_d),
                    std::sqrt(h.weight_tension), std::sqrt(kDpedWeight));
 
-  // Gauss-Newton in scaled unknowns y = u / scale; the moment target is shifted by the
-  // residual left each iteration, so a reachable moment is met exactly.
+  // Gauss-Newton in scaled unknowns y = u / scale, with backtracking; the moment target
+  // is shifted by the residual left each iteration, which removes the penalty's bias.
   Vec4 u = warm_.cwiseMax(lo).cwiseMin(hi);
   Vec3 shift = Vec3::Zero();
   Vec3 r = (ModelMoment(c, u) - tau_req) / kMomentScale_Nm;
   const bool affine = h.formulation == HlcFormulation::kTransientAware;
-  out_.status = HlcStatus::kNotConverged;
   Eigen::Matrix<double, 3, 4> Jm;
-  double prev_res_Nm = std::numeric_limits<double>::infinity();
+  Vec4 best_u = u;
+  Vec3 best_r = r;
+  double best_res_Nm = kMomentScale_Nm * r.norm();
+  int stalled = 0;
   int it = 0;
   for (it = 1; it <= h.max_iterations; ++it) {
     // Jacobian of the scaled moment in the scaled unknowns. The transient-aware model
@@ -176,23 +178,48 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
     const Vec4 yhi = (hi - u).cwiseQuotient(kUnknownScale);
     Vec4 dy = Vec4::Zero();
     SolvePenalizedBoxLsq<3, 4>(Jm, target, wsqrt, pref_dy, kMomentWeight, ylo, yhi, &dy);
-    u = (u + dy.cwiseProduct(kUnknownScale)).cwiseMax(lo).cwiseMin(hi);
-    r = (ModelMoment(c, u) - tau_req) / kMomentScale_Nm;
+    // Backtracking on the penalised objective: the full step is exact for the affine
+    // model; on the paper's nonlinear model it can overshoot, and a worse point is never
+    // taken. (The box is convex, so every shortened step stays within it.)
+    const auto merit = [&](const Vec4& uu, const Vec3& rr) {
+      return kMomentWeight * (rr - shift).squaredNorm() +
+             wsqrt.cwiseProduct((uu - pref).cwiseQuotient(kUnknownScale)).squaredNorm();
+    };
+    const double merit0 = merit(u, r);
+    Vec4 u_try;
+    Vec3 r_try;
+    bool accepted = false;
+    for (double step = 1.0; step >= 1.0 / 1024.0 && !accepted; step *= 0.5) {
+      dy *= step == 1.0 ? 1.0 : 0.5;
+      u_try = (u + dy.cwiseProduct(kUnknownScale)).cwiseMax(lo).cwiseMin(hi);
+      r_try = (ModelMoment(c, u_try) - tau_req) / kMomentScale_Nm;
+      accepted = merit(u_try, r_try) <= merit0 * (1.0 + 1e-12);
+    }
+    if (!accepted) break;  // no descent left: settled where it is
+    u = u_try;
+    r = r_try;
     const double res_Nm = kMomentScale_Nm * r.norm();
+    // The best point so far is the answer (the shifted target makes the residual of
+    // successive iterates non-monotonic).
+    if (res_Nm < kStallRatio * best_res_Nm) {
+      best_u = u;
+      best_r = r;
+      best_res_Nm = res_Nm;
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
     // Met: for the affine model one step is exact; the nonlinear one must also settle.
-    if (res_Nm <= h.residual_tol_Nm && (affine || dy.norm() < 1e-6)) {
-      out_.status = HlcStatus::kMet;
-      break;
-    }
+    if (res_Nm <= h.residual_tol_Nm && (affine || dy.norm() < 1e-6)) break;
     // Settled, or stalled: a reachable moment shrinks the residual by orders of magnitude
-    // each iteration (the shifted target), an unreachable one hardly at all.
-    if (dy.norm() < kStepTol || res_Nm > kStallRatio * prev_res_Nm) {
-      out_.status = res_Nm <= h.residual_tol_Nm ? HlcStatus::kMet : HlcStatus::kUnmet;
-      break;
-    }
-    prev_res_Nm = res_Nm;
+    // each iteration, an unreachable one hardly at all.
+    if (dy.norm() < kStepTol || stalled >= kStallIterations) break;
     shift -= r;
   }
+  u = best_u;
+  r = best_r;
+  const bool met = best_res_Nm <= h.residual_tol_Nm;
+  out_.status = met ? HlcStatus::kMet : it <= h.max_iterations ? HlcStatus::kUnmet : HlcStatus::kNotConverged;
 
   // Publish the solution; it is the next warm start.
   if (!u.allFinite()) {
