@@ -12,6 +12,9 @@ option(TL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(TL_BENCH "Build the Google Benchmark targets" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Resolve shared-library symbols at load time (full RELRO), not lazily inside the first
+# simulated steps, where the binding would be timed as simulation.
+add_link_options(-Wl,-z,relro,-z,now)
 if(TL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -87,4 +87,16 @@ void BM_PaperRun20s(benchmark::State& st) {
 }
 BENCHMARK(BM_PaperRun20s)->Unit(benchmark::kMillisecond);
 
+// The same run with no trajectory written (a campaign that keeps only summaries).
+void BM_PaperRun20sNoOutput(benchmark::State& st) {
+  const tl::Scenario s = tl::LoadScenario("paper");
+  for (auto _ : st) {
+    const tl::RunResult r = tl::Simulate(s, nullptr);
+    if (!r.ok) st.SkipWithError(r.reason.c_str());
+  }
+  st.counters["real_time_factor"] =
+      benchmark::Counter(s.sim.duration_s * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PaperRun20sNoOutput)->Unit(benchmark::kMillisecond);
+
 }  // namespace

@@ -348,7 +348,8 @@ TEST_F(Cli, OpenLoopRunReplaysTheCsv) {
   const size_t t = Col(header, "t"), z = Col(header, "z"), F = Col(header, "F"), dcol = Col(header, "dcol"),
                x_d = Col(header, "x_d");
   for (const auto& row : rows) {
-    EXPECT_NEAR(row[dcol], trim.dcol, 1e-15);
+    // trajectory.csv carries 10 significant digits: half a unit of the 10th is 5e-10.
+    EXPECT_NEAR(row[dcol], trim.dcol, 5e-10 * std::abs(trim.dcol));
     const double want_F = row[t] >= 0.5 - 1e-9 && row[t] < 0.7 - 1e-9 ? 60.0 : 50.0;
     EXPECT_EQ(row[F], want_F) << "t = " << row[t];
     EXPECT_TRUE(std::isnan(row[x_d]));  // no controller, no set-point

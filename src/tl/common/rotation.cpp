@@ -53,6 +53,7 @@ Mat3 EulerRateMatrixDot(const Vec3& e, const Vec3& ed) { return EulerRateMatrixD
 
 double WrapAngle(double a) {
   constexpr double kPi = std::numbers::pi;
+  if (a > -kPi && a <= kPi) return a;  // the common case, without a division
   a = std::remainder(a, 2.0 * kPi);
   return a <= -kPi ? a + 2.0 * kPi : a;
 }

@@ -139,9 +139,11 @@ struct PenalizedBoxLsq {
   }
 
  private:
-  // False (z untouched) when S is too ill-conditioned for the closed form.
+  // False (z untouched) when S is too ill-conditioned for the closed form, judged by the
+  // ratio of the smallest to the largest pivot of its LDLT (S is symmetric positive
+  // definite; the pivoted factorisation puts a rank deficiency into the last pivot).
   bool SolveWoodbury(const int* bound, const VecN& x, VecN* z) const {
-    constexpr double kMinRcond = 1e-6;  // error ~ eps / rcond: ~1e-10 at the limit
+    constexpr double kMinPivotRatio = 1e-6;  // error ~ eps / ratio: ~1e-10 at the limit
     VecK rhs = r;
     Eigen::Matrix<double, K, K> S = Eigen::Matrix<double, K, K>::Identity() / rho;
     VecN winv2 = VecN::Zero();
@@ -155,7 +157,8 @@ struct PenalizedBoxLsq {
       }
     }
     const Eigen::LDLT<Eigen::Matrix<double, K, K>> ldlt(S);
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() >= kMinRcond)) return false;
+    const auto d = ldlt.vectorD().cwiseAbs();
+    if (ldlt.info() != Eigen::Success || !(d.minCoeff() >= kMinPivotRatio * d.maxCoeff())) return false;
     const VecK y = ldlt.solve(rhs);
     *z = x;
     for (int i = 0; i < N; ++i) {

@@ -160,7 +160,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
     // is affine in the unknowns: one forward difference per solve is exact up to
     // rounding. The paper's model is not: central differences at every iteration.
     if (it == 1 || !affine) {
-      const Vec3 m0 = ModelMoment(c, u);
+      const Vec3 m0 = kMomentScale_Nm * r + tau_req;  // the model moment at u
       for (int i = 0; i < 4; ++i) {
         const double hstep = 1e-5 * kUnknownScale[i];
         Vec4 up = u, um = u;

@@ -5,16 +5,22 @@
 
 namespace tl {
 
-void WindowMetrics::AddTick(const Vec3& p, const Vec3& e, const DeckState& deck, double z_ref,
-                            const Inputs& u) {
+TrackingErrors ComputeTrackingErrors(const Vec3& p, const Vec3& e, const DeckState& deck,
+                                     double z_ref) {
+  TrackingErrors t;
+  t.x_rel_m = p[0] - deck.p_NS_N[0];
+  t.y_rel_m = p[1] - deck.p_NS_N[1];
+  t.z_err_m = p[2] - z_ref;
+  for (int i = 0; i < 3; ++i) t.att_err_rad[i] = WrapAngle(e[i] - deck.euler_rad[i]);
+  return t;
+}
+
+void WindowMetrics::AddTick(const TrackingErrors& err, const Inputs& u) {
   ++samples;
-  max_abs_x_rel_m = std::max(max_abs_x_rel_m, std::abs(p[0] - deck.p_NS_N[0]));
-  max_abs_y_rel_m = std::max(max_abs_y_rel_m, std::abs(p[1] - deck.p_NS_N[1]));
-  max_abs_z_err_m = std::max(max_abs_z_err_m, std::abs(p[2] - z_ref));
-  for (int i = 0; i < 3; ++i) {
-    const double err = std::abs(WrapAngle(e[i] - deck.euler_rad[i]));
-    max_abs_att_err_rad[i] = std::max(max_abs_att_err_rad[i], err);
-  }
+  max_abs_x_rel_m = std::max(max_abs_x_rel_m, std::abs(err.x_rel_m));
+  max_abs_y_rel_m = std::max(max_abs_y_rel_m, std::abs(err.y_rel_m));
+  max_abs_z_err_m = std::max(max_abs_z_err_m, std::abs(err.z_err_m));
+  max_abs_att_err_rad = max_abs_att_err_rad.cwiseMax(err.att_err_rad.cwiseAbs());
   const double v[5] = {u.a, u.b, u.dcol, u.dped, u.tension_N};
   for (int i = 0; i < 5; ++i) {
     input_min[i] = std::min(input_min[i], v[i]);

@@ -14,6 +14,15 @@ inline constexpr std::array<const char*, 5> kInputNames = {"a", "b", "dcol", "dp
 inline constexpr std::array<const char*, 6> kSaturationNames = {"a", "b", "dcol", "dped", "F",
                                                                 "setpoint_offset"};
 
+// Tracking errors of one tick against the deck: helicopter minus anchor in x, y (m),
+// height error against z_S - h_d (m), attitude minus the deck's, wrapped (rad).
+struct TrackingErrors {
+  double x_rel_m, y_rel_m, z_err_m;
+  Vec3 att_err_rad;
+};
+TrackingErrors ComputeTrackingErrors(const Vec3& p_NH_N, const Vec3& euler_rad,
+                                     const DeckState& deck, double z_ref_m);
+
 struct WindowMetrics {
   long long samples = 0;
   double max_abs_x_rel_m = 0.0, max_abs_y_rel_m = 0.0, max_abs_z_err_m = 0.0;
@@ -29,9 +38,8 @@ struct WindowMetrics {
     input_min.fill(std::numeric_limits<double>::infinity());
     input_max.fill(-std::numeric_limits<double>::infinity());
   }
-  // One plant tick: helicopter state against the deck and the height reference.
-  void AddTick(const Vec3& p_NH_N, const Vec3& euler_rad, const DeckState& deck, double z_ref_m,
-               const Inputs& u);
+  // One plant tick: its tracking errors and the inputs acting.
+  void AddTick(const TrackingErrors& err, const Inputs& u);
   // One HLC solve and whether it met the required moment.
   void AddSolve(bool met, double residual_Nm, int iterations);
 };

@@ -1,6 +1,8 @@
 #include "tl/sim/output.h"
 
-#include <charconv>
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -14,15 +16,104 @@ constexpr const char* kHeader =
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,r_fb,a,b,dcol,dped,F,x_d,y_d,z_d,"
     "x_s,y_s,z_s,phi_s,theta_s,psi_s,hlc_residual\n";
 
-// Shortest round-trip decimal of v ("nan" for a not-applicable value): lossless, and
-// as fast as any formatter measured here (about 32 ns a value).
-void Append(std::string* buf, double v) {
-  char tmp[32];
-  const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
-  buf->append(tmp, r.ptr);
-  buf->push_back(',');
+constexpr int kDigits = 10;
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10,
+                             1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// "00" .. "99": two digits per division.
+constexpr auto kPairs = [] {
+  std::array<char, 200> t{};
+  for (int i = 0; i < 100; ++i) {
+    t[2 * i] = static_cast<char>('0' + i / 10);
+    t[2 * i + 1] = static_cast<char>('0' + i % 10);
+  }
+  return t;
+}();
+
+// Writes the n decimal digits of m (m < 10^n), most significant first.
+char* WriteDigits(unsigned long long m, int n, char* p) {
+  int i = n;
+  for (; i >= 2; i -= 2) {
+    std::memcpy(p + i - 2, &kPairs[2 * (m % 100)], 2);
+    m /= 100;
+  }
+  if (i == 1) p[0] = static_cast<char>('0' + m);
+  return p + n;
 }
+
+// floor(log2(v)) for a positive normal double, from its exponent bits.
+int BinaryExponent(double v) {
+  return static_cast<int>((std::bit_cast<unsigned long long>(v) >> 52) & 0x7ff) - 1023;
+}
+
 }  // namespace
+
+char* FormatDecimal(double v, char* p) {
+  // Special values and zero.
+  if (std::isnan(v)) return std::copy_n("nan", 3, p);
+  if (std::isinf(v)) return v > 0 ? std::copy_n("inf", 3, p) : std::copy_n("-inf", 4, p);
+  if (v == 0.0) {
+    *p = '0';
+    return p + 1;
+  }
+  if (v < 0.0) {
+    *p++ = '-';
+    v = -v;
+  }
+  // Decimal exponent e (10^e <= v < 10^(e+1)): from the binary exponent and the power
+  // table where it reaches, else log10; then the 10-digit mantissa m, rounded.
+  int e;
+  if (v >= 1e-22 && v < 1e22) {
+    // floor(b log10 2) by integer arithmetic (exact for |b| < 1700), then one correction.
+    const int b = BinaryExponent(v);
+    e = (b * 78913) >> 18;
+    if (e >= 0 ? v >= kPow10[e + 1] : v * kPow10[-e - 1] >= 1.0) ++e;
+  } else {
+    e = static_cast<int>(std::floor(std::log10(v)));
+  }
+  const int shift = kDigits - 1 - e;
+  double scaled = shift >= 0 ? (shift <= 22 ? v * kPow10[shift] : v * 1e22 * std::pow(10.0, shift - 22))
+                             : (-shift <= 22 ? v / kPow10[-shift] : v / std::pow(10.0, -shift));
+  unsigned long long m = static_cast<unsigned long long>(scaled + 0.5);  // scaled > 0
+  if (m >= 10000000000ULL) {  // rounding carried into an 11th digit, or e was low
+    m = (m + 5) / 10;
+    ++e;
+  } else if (m < 1000000000ULL) {  // e was high
+    m = static_cast<unsigned long long>(scaled * 10.0 + 0.5);
+    --e;
+  }
+  // Significant digits without trailing zeros.
+  char d[kDigits];
+  WriteDigits(m, kDigits, d);
+  int nd = kDigits;
+  while (nd > 1 && d[nd - 1] == '0') --nd;
+  if (e >= -4 && e < kDigits) {
+    // Fixed notation: integer part, then the fraction if any.
+    if (e < 0) {
+      *p++ = '0';
+      *p++ = '.';
+      for (int i = 0; i < -e - 1; ++i) *p++ = '0';
+      return std::copy_n(d, nd, p);
+    }
+    const int int_digits = e + 1;
+    for (int i = 0; i < int_digits; ++i) *p++ = i < nd ? d[i] : '0';
+    if (nd > int_digits) {
+      *p++ = '.';
+      p = std::copy_n(d + int_digits, nd - int_digits, p);
+    }
+    return p;
+  }
+  // Scientific notation: d.ddd e[+-]XX.
+  *p++ = d[0];
+  if (nd > 1) {
+    *p++ = '.';
+    p = std::copy_n(d + 1, nd - 1, p);
+  }
+  *p++ = 'e';
+  *p++ = e < 0 ? '-' : '+';
+  const int ae = e < 0 ? -e : e;
+  return ae >= 100 ? WriteDigits(ae, 3, p) : WriteDigits(ae, 2, p);
+}
 
 CsvTrajectoryWriter::CsvTrajectoryWriter(const std::string& dir)
     : final_path_(dir + "/trajectory.csv"), tmp_path_(final_path_ + ".partial") {
@@ -30,8 +121,7 @@ CsvTrajectoryWriter::CsvTrajectoryWriter(const std::string& dir)
   if (f_ == nullptr) {
     throw std::runtime_error(tmp_path_ + ": cannot write: " + std::strerror(errno));
   }
-  buf_.reserve(1 << 16);
-  buf_ = kHeader;
+  end_ = std::copy_n(kHeader, std::strlen(kHeader), buf_.data());
 }
 
 CsvTrajectoryWriter::~CsvTrajectoryWriter() {
@@ -42,23 +132,31 @@ CsvTrajectoryWriter::~CsvTrajectoryWriter() {
 }
 
 void CsvTrajectoryWriter::Add(const LogRow& r) {
-  Append(&buf_, r.t_s);
-  for (int i = 0; i < 13; ++i) Append(&buf_, r.x[i]);
-  for (double v : {r.u.a, r.u.b, r.u.dcol, r.u.dped, r.u.tension_N}) Append(&buf_, v);
-  for (int i = 0; i < 3; ++i) Append(&buf_, r.p_d_N[i]);
-  for (int i = 0; i < 3; ++i) Append(&buf_, r.deck.p_NS_N[i]);
-  for (int i = 0; i < 3; ++i) Append(&buf_, r.deck.euler_rad[i]);
-  Append(&buf_, r.hlc_residual_Nm);
-  buf_.back() = '\n';
-  if (buf_.size() > (1 << 16) - 1024) {
-    std::fwrite(buf_.data(), 1, buf_.size(), f_);
-    buf_.clear();
-  }
+  // A row is at most 29 values of 32 chars: flush first when it might not fit.
+  if (buf_.data() + buf_.size() - end_ < 29 * 32) Flush();
+  const auto put = [this](double v) {
+    end_ = FormatDecimal(v, end_);
+    *end_++ = ',';
+  };
+  put(r.t_s);
+  for (int i = 0; i < 13; ++i) put(r.x[i]);
+  for (double v : {r.u.a, r.u.b, r.u.dcol, r.u.dped, r.u.tension_N}) put(v);
+  for (int i = 0; i < 3; ++i) put(r.p_d_N[i]);
+  for (int i = 0; i < 3; ++i) put(r.deck.p_NS_N[i]);
+  for (int i = 0; i < 3; ++i) put(r.deck.euler_rad[i]);
+  put(r.hlc_residual_Nm);
+  end_[-1] = '\n';
+}
+
+void CsvTrajectoryWriter::Flush() {
+  const size_t n = static_cast<size_t>(end_ - buf_.data());
+  if (std::fwrite(buf_.data(), 1, n, f_) != n) write_failed_ = true;
+  end_ = buf_.data();
 }
 
 bool CsvTrajectoryWriter::Commit() {
-  const bool ok = std::fwrite(buf_.data(), 1, buf_.size(), f_) == buf_.size() &&
-                  std::fclose(f_) == 0;
+  Flush();
+  const bool ok = !write_failed_ && std::fclose(f_) == 0;
   f_ = nullptr;
   if (!ok) {
     std::remove(tmp_path_.c_str());

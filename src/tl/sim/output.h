@@ -3,6 +3,7 @@
 // complete, so a run cut off never leaves a file that looks finished.
 #pragma once
 
+#include <array>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -46,10 +47,20 @@ class CsvTrajectoryWriter : public TrajectorySink {
   bool Commit();
 
  private:
+  void Flush();
   std::string final_path_, tmp_path_;
   std::FILE* f_ = nullptr;
-  std::string buf_;
+  std::array<char, 1 << 16> buf_;  // rows are formatted here and written in blocks
+  char* end_ = nullptr;
+  bool write_failed_ = false;
 };
+
+// Writes v to buf (at least 32 chars) with 10 significant digits, trailing zeros
+// dropped: fixed notation for 1e-4 <= |v| < 1e10, else d.ddde[+-]XX; "nan", "inf",
+// "-inf". Relative error <= 5e-10 (half a unit of the 10th digit); deterministic. About
+// ten times faster than shortest round-trip formatting, which dominated a run's cost.
+// Returns the end of what was written.
+char* FormatDecimal(double v, char* buf);
 
 // Writes text to path atomically (temporary file, then rename); false on error.
 bool WriteFileAtomically(const std::string& path, const std::string& text);

@@ -20,12 +20,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kPitchLimit_rad = (90.0 - 5.0) * kDegToRad;
 
-double MaxAbsAttitudeError(const Vec3& euler, const DeckState& deck) {
-  double m = 0.0;
-  for (int i = 0; i < 3; ++i) m = std::max(m, std::abs(WrapAngle(euler[i] - deck.euler_rad[i])));
-  return m;
-}
-
 // Truth adapter: what a perfect sensor suite would hand the autopilot.
 HelicopterEstimate TrueEstimate(const StateVec& x, const Mat3& R_NH) {
   HelicopterEstimate e;
@@ -87,7 +81,9 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     if (deck.p_NS_N[2] - x[idx::kPos + 2] < s.sim.min_height_m) {
       res.ok = false; res.reason = At("height above the anchor below sim.min_height_m (deck strike)", t); break;
     }
-    if (!open_loop && MaxAbsAttitudeError(Euler(x), deck) > max_att_err_rad) {
+    const double z_ref = deck.p_NS_N[2] - s.controller.h_d_m;
+    const TrackingErrors err = ComputeTrackingErrors(PosN(x), Euler(x), deck, z_ref);
+    if (!open_loop && err.att_err_rad.cwiseAbs().maxCoeff() > max_att_err_rad) {
       res.ok = false; res.reason = At("attitude error from the deck beyond sim.max_att_err_deg (control lost)", t); break;
     }
 
@@ -96,7 +92,6 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     const CableGeometry cable = ComputeCable(heli, PosN(x), R_NH, deck.p_NS_N);
     const HelicopterEstimate est = TrueEstimate(x, R_NH);
     const CableMeasurement meas = TrueCable(cable);
-    const double z_ref = deck.p_NS_N[2] - s.controller.h_d_m;
     const bool settled = t >= s.settle_s - 1e-12;
     bool new_command = false;
     if (open_loop) {
@@ -155,8 +150,8 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
       const Vec3 p_d = open_loop ? Vec3(kNaN, kNaN, kNaN) : Vec3(held.x_d_m, held.y_d_m, z_ref);
       sink->Add({t, x, u, p_d, deck, open_loop ? kNaN : held.residual_Nm});
     }
-    res.whole.AddTick(PosN(x), Euler(x), deck, z_ref, u);
-    if (settled) res.settled.AddTick(PosN(x), Euler(x), deck, z_ref, u);
+    res.whole.AddTick(err, u);
+    if (settled) res.settled.AddTick(err, u);
     if (k == s.steps) break;
 
     // Integrate one step with the inputs held.
