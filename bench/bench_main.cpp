@@ -71,12 +71,17 @@ void BM_HlcSolve(benchmark::State& st) {
 }
 BENCHMARK(BM_HlcSolve)->Arg(0)->Arg(1)->ArgNames({"paper_formulation"});
 
-// One 20 s paper run with the trajectory written at 50 Hz to a CSV file, as `run` does.
+// One 20 s paper run with the trajectory written at 50 Hz to a CSV file, as `run` does;
+// real (wall) time, so the file system's share is counted.
 void BM_PaperRun20s(benchmark::State& st) {
   const tl::Scenario s = tl::LoadScenario("paper");
   const std::string dir = (std::filesystem::temp_directory_path() / "tl_bench_run").string();
   std::filesystem::create_directories(dir);
   for (auto _ : st) {
+    // As `run` does before its timer: no stale trajectory to replace.
+    st.PauseTiming();
+    std::filesystem::remove(std::filesystem::path(dir) / "trajectory.csv");
+    st.ResumeTiming();
     tl::CsvTrajectoryWriter csv(dir);
     const tl::RunResult r = tl::Simulate(s, &csv);
     csv.Commit();
@@ -85,7 +90,7 @@ void BM_PaperRun20s(benchmark::State& st) {
   st.counters["real_time_factor"] =
       benchmark::Counter(s.sim.duration_s * st.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PaperRun20s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperRun20s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same run with no trajectory written (a campaign that keeps only summaries).
 void BM_PaperRun20sNoOutput(benchmark::State& st) {
@@ -97,6 +102,6 @@ void BM_PaperRun20sNoOutput(benchmark::State& st) {
   st.counters["real_time_factor"] =
       benchmark::Counter(s.sim.duration_s * st.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PaperRun20sNoOutput)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperRun20sNoOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
