@@ -21,6 +21,7 @@ constexpr double kDpedWeight = 1e-6;      // makes dped's preference (stay put) 
 constexpr double kStepTol = 1e-12;        // scaled step size that ends Gauss-Newton
 constexpr double kStallRatio = 0.999;     // an iterate must cut the best residual by 0.1%...
 constexpr int kStallIterations = 3;       // ...within this many iterations, or it has stalled
+constexpr int kMaxHalvings = 10;          // backtracking: shortest step 2^-10 of Gauss-Newton's
 
 // Everything the moment model needs at one HLC update, computed once.
 struct MomentContext {
@@ -189,11 +190,14 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
     Vec4 u_try;
     Vec3 r_try;
     bool accepted = false;
-    for (double step = 1.0; step >= 1.0 / 1024.0 && !accepted; step *= 0.5) {
-      dy *= step == 1.0 ? 1.0 : 0.5;
+    for (int halvings = 0; halvings <= kMaxHalvings; ++halvings) {
       u_try = (u + dy.cwiseProduct(kUnknownScale)).cwiseMax(lo).cwiseMin(hi);
       r_try = (ModelMoment(c, u_try) - tau_req) / kMomentScale_Nm;
-      accepted = merit(u_try, r_try) <= merit0 * (1.0 + 1e-12);
+      if (merit(u_try, r_try) <= merit0 * (1.0 + 1e-12)) {
+        accepted = true;
+        break;
+      }
+      dy *= 0.5;
     }
     if (!accepted) break;  // no descent left: settled where it is
     u = u_try;
