@@ -1,6 +1,6 @@
 # The paper's case with the paper's HLC as written (E18-E22), at the paper's rates.
 name: paper-literal
-description: " paper's deck motion, paper's HLC as written, dT_H = 0.2 s, dT_L = 0.02 s"
+description: paper's deck motion, paper's HLC as written, dT_H = 0.2 s, dT_L = 0.02 s
 sim:
   duration_s: 20
   dt_s: 0.02

@@ -1,6 +1,6 @@
 # The paper's case (Oh et al., ICRA 2005, section IV) with the transient-aware HLC.
 name: paper
-description: " paper's deck motion, transient-aware HLC (tuned), 20 s from rest h_d above the anchor"
+description: paper's deck motion, transient-aware HLC (tuned), 20 s from rest h_d above the anchor
 sim:
   duration_s: 20
   dt_s: 0.02

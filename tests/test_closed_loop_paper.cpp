@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "tl/config/scenario.h"
 #include "tl/sim/simulator.h"
@@ -102,6 +103,54 @@ TEST(ClosedLoopDivergence, NonFiniteAndSingularStatesStopTheRunCleanly) {
     ASSERT_TRUE(row.x.allFinite());
     ASSERT_LT(std::abs(row.x[tl::idx::kEuler + 1]), (90.0 - 5.0) / kDeg);
   }
+}
+
+}  // namespace
+
+// Issue 3: the x/y hold keeps the excursion bounded for as long as the deck moves.
+namespace {
+
+struct Excursion {
+  double x = 0.0, y = 0.0;
+};
+Excursion MaxExcursion(const std::vector<tl::LogRow>& rows, double t0, double t1) {
+  Excursion e;
+  for (const tl::LogRow& r : rows) {
+    if (r.t_s < t0 - 1e-9 || r.t_s > t1 + 1e-9) continue;
+    e.x = std::max(e.x, std::abs(r.x[0] - r.deck.p_NS_N[0]));
+    e.y = std::max(e.y, std::abs(r.x[1] - r.deck.p_NS_N[1]));
+  }
+  return e;
+}
+
+TEST(ClosedLoopPaperLong, BoundedAndNotGrowingOver120s) {
+  const tl::Scenario s = tl::LoadScenario("paper-long");
+  ASSERT_DOUBLE_EQ(s.sim.duration_s, 120.0);
+  tl::MemorySink rows;
+  const tl::RunResult r = tl::Simulate(s, &rows);
+  ASSERT_TRUE(r.ok) << r.reason;
+  const tl::WindowMetrics& m = r.settled;
+  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 0.5) << "axis " << i;
+  EXPECT_LE(m.max_abs_z_err_m, 0.01);
+  EXPECT_LE(m.max_abs_x_rel_m, 0.4);
+  EXPECT_LE(m.max_abs_y_rel_m, 0.2);
+  EXPECT_EQ(m.hlc_failures, 0);
+  // No growth: the last 30 s stay within the excursion of 4-34 s.
+  const Excursion early = MaxExcursion(rows.rows, 4.0, 34.0);
+  const Excursion late = MaxExcursion(rows.rows, 90.0, 120.0);
+  EXPECT_LE(late.x, early.x);
+  EXPECT_LE(late.y, early.y);
+}
+
+// Without the hold the same 120 s creep outward (the reason the hold exists).
+TEST(ClosedLoopPaperLong, WithoutTheHoldTheExcursionCreeps) {
+  tl::Scenario s = tl::LoadScenario("paper-long");
+  s.controller.hlc.xy_hold.max_offset_rad = 0.0;
+  tl::MemorySink rows;
+  ASSERT_TRUE(tl::Simulate(s, &rows).ok);
+  const Excursion early = MaxExcursion(rows.rows, 4.0, 34.0);
+  const Excursion late = MaxExcursion(rows.rows, 90.0, 120.0);
+  EXPECT_GT(late.y, early.y);
 }
 
 }  // namespace

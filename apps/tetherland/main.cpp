@@ -121,9 +121,7 @@ int main(int argc, char** argv) {
   if (*list) {
     for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {
       if (show.empty()) {
-        const auto pos = b.yaml.find("description:");
-        const std::string desc = pos == std::string::npos ? "" : b.yaml.substr(pos + 12, b.yaml.find('\n', pos) - pos - 12);
-        std::printf("%-16s%s\n", b.name.c_str(), desc.c_str());
+        std::printf("%-16s%s\n", b.name.c_str(), tl::LoadScenario(b.name).description.c_str());
       } else if (b.name == show) {
         std::fputs(b.yaml.c_str(), stdout);
         return 0;

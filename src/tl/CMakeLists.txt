@@ -17,7 +17,7 @@ add_library(tl_control control/llc.cpp control/hlc.cpp)
 target_link_libraries(tl_control PUBLIC tl_model)
 
 # Built-in scenarios: the YAML files under scenarios/ compiled into the program.
-set(TL_BUILTINS paper paper-literal)
+set(TL_BUILTINS paper paper-literal paper-long)
 set(_builtin_src ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 set(_builtin_files)
 foreach(name ${TL_BUILTINS})

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "tl/config/builtin_scenarios.h"
@@ -85,6 +86,13 @@ void ReadController(YamlSection sec, Scenario* s) {
   att.Vector3("kp_per_s2", &c.hlc.kp_att_per_s2, Range::NonNegative());
   att.Vector3("kd_per_s", &c.hlc.kd_att_per_s, Range::NonNegative());
   att.Finish();
+  YamlSection xy = sec.Child("xy_hold");
+  double max_offset_deg = c.hlc.xy_hold.max_offset_rad * 180.0 / std::numbers::pi;
+  xy.Number("max_offset_deg", &max_offset_deg, Range::Closed(0.0, 30.0));
+  c.hlc.xy_hold.max_offset_rad = max_offset_deg * std::numbers::pi / 180.0;
+  xy.Number("kp_per_s2", &c.hlc.xy_hold.kp_per_s2, Range::NonNegative());
+  xy.Number("kd_per_s", &c.hlc.xy_hold.kd_per_s, Range::NonNegative());
+  xy.Finish();
   YamlSection lim = sec.Child("limits");
   InputLimits& L = c.limits;
   lim.Number("flap_max_rad", &L.flap_max_rad, Range::Positive());
@@ -163,8 +171,7 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   s.source = file;
   YamlSection top(root, "", &file);
   top.String("name", &s.name);
-  std::string description;
-  top.String("description", &description);
+  top.String("description", &s.description);
 
   // sim, initial, helicopter, ship, controller, open_loop, output, metrics.
   YamlSection sim = top.Child("sim");

@@ -33,6 +33,7 @@ struct InitialParams {
 struct Scenario {
   std::string name;         // built-in name or file stem
   std::string source;       // file path or "builtin:<name>"
+  std::string description;  // free text
   SimParams sim;
   InitialParams initial;
   PlantParams plant;

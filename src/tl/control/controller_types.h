@@ -47,6 +47,20 @@ struct LlcParams {
 
 enum class HlcFormulation { kPaper, kTransientAware };
 
+// x/y hold: an outer loop that trades a bounded attitude offset from the deck for
+// position. With the LLC cancelling gravity in body axes, a pitch offset dtheta gives
+// x_ddot ~ -g dtheta and a roll offset dphi gives y_ddot ~ +g dphi, so
+//   dtheta = +L tanh((kp e_x + kd e_x_dot) / (g L)),  dphi = -L tanh((kp e_y + kd e_y_dot) / (g L)),
+// with e the helicopter's position and velocity relative to the anchor in the deck's
+// heading axes and L = max_offset_rad, turns the x/y zero dynamics into a damped
+// second-order system while |offset| <= L. The attitude law then tracks deck + offset.
+// max_offset_rad = 0 turns it off (the core formulations as they were).
+struct XyHoldParams {
+  double max_offset_rad = 0.0;
+  double kp_per_s2 = 0.25;
+  double kd_per_s = 1.0;
+};
+
 // HLC parameters: attitude PD (E20), the E21 solve's bounds, preference and stopping.
 struct HlcParams {
   HlcFormulation formulation = HlcFormulation::kTransientAware;
@@ -59,6 +73,7 @@ struct HlcParams {
   double weight_tension = 1.0;         // preference: tension at tension_pref_N (per (100 N)^2)
   int max_iterations = 20;
   double residual_tol_Nm = 1e-6;       // a solve meeting the moment within this is 'met'
+  XyHoldParams xy_hold;
 };
 
 // Everything the autopilot is configured with, including its own model of the vehicle.

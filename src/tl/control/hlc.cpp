@@ -71,14 +71,29 @@ const char* ToString(HlcStatus s) {
   return "unknown";
 }
 
+Vec3 XyHoldOffset(const XyHoldParams& p, double g, const HelicopterEstimate& est,
+                  const DeckState& deck) {
+  if (p.max_offset_rad <= 0.0) return Vec3::Zero();
+  // Position and velocity relative to the anchor, in the deck's heading axes.
+  const double c = std::cos(deck.euler_rad[2]), s = std::sin(deck.euler_rad[2]);
+  const Vec3 dp = est.p_NH_N - deck.p_NS_N, dv = est.v_NH_N - deck.v_NS_N;
+  const double ex = c * dp[0] + s * dp[1], ey = -s * dp[0] + c * dp[1];
+  const double vx = c * dv[0] + s * dv[1], vy = -s * dv[0] + c * dv[1];
+  // Smoothly bounded offsets that command x_ddot = -(kp ex + kd vx), likewise in y.
+  const double L = p.max_offset_rad;
+  const double pitch = L * std::tanh((p.kp_per_s2 * ex + p.kd_per_s * vx) / (g * L));
+  const double roll = -L * std::tanh((p.kp_per_s2 * ey + p.kd_per_s * vy) / (g * L));
+  return {roll, pitch, 0.0};
+}
+
 Vec3 RequiredMoment(const HelicopterParams& m, const HlcParams& hlc,
-                    const HelicopterEstimate& est, const DeckState& deck) {
+                    const HelicopterEstimate& est, const DeckState& deck, const Vec3& offset) {
   const Vec3& e = est.euler_rad;
   const Vec3& w = est.w_NH_H;
   const EulerTrig trig(e);
   const Vec3 e_dot = EulerRateMatrix(trig) * w;
   // E20: attitude PD about the deck's attitude, yaw error wrapped.
-  Vec3 err = e - deck.euler_rad;
+  Vec3 err = e - deck.euler_rad - offset;
   err[2] = WrapAngle(err[2]);
   const Vec3 acc = deck.euler_acc_radps2 - hlc.kd_att_per_s.cwiseProduct(e_dot - deck.euler_rate_radps) -
                    hlc.kp_att_per_s2.cwiseProduct(err);
@@ -98,6 +113,9 @@ HigherLevelController::HigherLevelController(const ControllerParams& params) : p
   if (!(h.max_setpoint_offset_m >= 0.0)) throw std::invalid_argument("HLC: max_setpoint_offset_m must be >= 0");
   if (!(h.weight_x_d >= 0.0 && h.weight_y_d >= 0.0 && h.weight_tension >= 0.0)) throw std::invalid_argument("HLC: weights must be >= 0");
   if (h.max_iterations < 1) throw std::invalid_argument("HLC: max_iterations must be >= 1");
+  if (!(h.xy_hold.max_offset_rad >= 0.0 && h.xy_hold.kp_per_s2 >= 0.0 && h.xy_hold.kd_per_s >= 0.0)) {
+    throw std::invalid_argument("HLC: xy_hold limits and gains must be >= 0");
+  }
 }
 
 void HigherLevelController::Reset(const HelicopterEstimate& est, const DeckState& deck) {
@@ -134,7 +152,8 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   c.v_B = h.formulation == HlcFormulation::kPaper
               ? Vec3(c.R_NH.transpose() * Vec3(0.0, 0.0, deck.v_NS_N[2]))  // E18: settled
               : Vec3(c.R_NH.transpose() * est.v_NH_N);
-  const Vec3 tau_req = RequiredMoment(m, h, est, deck);
+  const Vec3 offset = XyHoldOffset(h.xy_hold, m.g_mps2, est, deck);
+  const Vec3 tau_req = RequiredMoment(m, h, est, deck, offset);
 
   // Bounds: set-points within the offset of the helicopter, tension and pedal limits.
   const double off = h.max_setpoint_offset_m;
@@ -237,6 +256,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   out_.tension_N = u[2];
   out_.dped = u[3];
   out_.tau_req_B = tau_req;
+  out_.att_offset_rad = offset;
   out_.residual_Nm = kMomentScale_Nm * r.norm();
   out_.iterations = std::min(it, h.max_iterations);
   for (int i = 0; i < 4; ++i) out_.at_bound[i] = u[i] <= lo[i] || u[i] >= hi[i];

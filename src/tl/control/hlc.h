@@ -30,6 +30,7 @@ struct HlcOutput {
   double tension_N = 0.0;
   double dped = 0.0;
   Vec3 tau_req_B = Vec3::Zero();  // required moment (N m)
+  Vec3 att_offset_rad = Vec3::Zero();  // x/y hold's offset of the attitude reference from the deck
   double residual_Nm = 0.0;       // |moment model - required| at the solution
   int iterations = 0;
   HlcStatus status = HlcStatus::kInvalidInput;
@@ -52,8 +53,15 @@ class HigherLevelController {
   Eigen::Vector4d warm_ = Eigen::Vector4d::Zero();
 };
 
-// Required body moment (N m) of the attitude law E19-E20 for the deck's attitude.
+// Required body moment (N m) of the attitude law E19-E20 tracking the deck's attitude
+// plus att_offset_rad (a slowly varying offset: its rates are not fed forward).
 Vec3 RequiredMoment(const HelicopterParams& model, const HlcParams& hlc,
-                    const HelicopterEstimate& est, const DeckState& deck);
+                    const HelicopterEstimate& est, const DeckState& deck,
+                    const Vec3& att_offset_rad = Vec3::Zero());
+
+// The x/y hold's attitude offset (roll, pitch, 0) for the helicopter's estimate relative
+// to the deck; zero when the hold is off.
+Vec3 XyHoldOffset(const XyHoldParams& p, double g_mps2, const HelicopterEstimate& est,
+                  const DeckState& deck);
 
 }  // namespace tl
