@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tl/config/scenario.h"
+#include "tl/sim/linearize.h"
 #include "tl/sim/simulator.h"
 
 namespace {
@@ -151,6 +152,37 @@ TEST(ClosedLoopPaperLong, WithoutTheHoldTheExcursionCreeps) {
   const Excursion early = MaxExcursion(rows.rows, 4.0, 34.0);
   const Excursion late = MaxExcursion(rows.rows, 90.0, 120.0);
   EXPECT_GT(late.y, early.y);
+}
+
+}  // namespace
+
+// Issue 3: linearised about hover, the x/y modes are unstable without the hold and
+// stable with it.
+
+namespace {
+
+double MaxRealPart(const tl::Linearization& lin) {
+  double m = -1e300;
+  for (const tl::ClosedLoopMode& mode : lin.modes) m = std::max(m, mode.s.real());
+  return m;
+}
+
+TEST(Linearization, XyModesUnstableWithoutTheHoldAndStableWithIt) {
+  const tl::Linearization before = tl::LinearizeClosedLoop(tl::LoadScenario("paper"));
+  const tl::Linearization after = tl::LinearizeClosedLoop(tl::LoadScenario("paper-long"));
+  // Hover is a fixed point of the closed-loop map (to rounding).
+  EXPECT_LT(before.drift, 1e-10);
+  EXPECT_LT(after.drift, 1e-10);
+  // Without the hold the fastest-growing mode is an x/y oscillation growing at about
+  // 0.05 1/s (anti-damped by Mu and Lv); a linear estimate Iyy Mu / (2 K_theta) gives
+  // 0.08 1/s, so the test asks for a growth rate between 0.01 and 0.1 1/s.
+  const tl::ClosedLoopMode& worst = before.modes.front();
+  EXPECT_GT(worst.s.real(), 0.01);
+  EXPECT_LT(worst.s.real(), 0.1);
+  EXPECT_GT(std::abs(worst.s.imag()), 0.5);
+  EXPECT_NE(worst.dominant.find('x'), std::string::npos) << worst.dominant;
+  // With it every mode decays, the slowest at better than 0.2 1/s.
+  EXPECT_LT(MaxRealPart(after), -0.2);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 //   tetherland run [SCENARIO] [--out DIR] [--set KEY=VALUE ...]
 //                                           run a built-in scenario or a YAML file
 //   tetherland scenarios [--show NAME]      list the built-ins, or print one's YAML
+//   tetherland linearize [SCENARIO] [--set KEY=VALUE ...]
+//                                           closed-loop eigenvalues about hover
 // Exit status: 0 when the run was carried out (its status, ok or diverged, is in
 // summary.json), 2 on bad input (one line on stderr naming the file, key or line).
 #include <cstdio>
@@ -13,6 +15,7 @@
 
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/scenario.h"
+#include "tl/sim/linearize.h"
 #include "tl/sim/simulator.h"
 
 namespace fs = std::filesystem;
@@ -88,6 +91,28 @@ int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<
   return 0;
 }
 
+// Prints the closed-loop eigenvalues about hover (see tl::LinearizeClosedLoop).
+int Linearize(const std::string& scenario_arg, const std::vector<std::string>& sets) {
+  try {
+    const tl::Linearization lin = tl::LinearizeClosedLoop(tl::LoadScenario(scenario_arg, sets));
+    std::printf("closed loop about hover, static level deck, period %.3g s (fixed-point drift %.2g)\n",
+                lin.period_s, lin.drift);
+    std::printf("%12s %12s %10s %10s  %s\n", "Re(s) 1/s", "Im(s) rad/s", "|s| rad/s", "damping", "dominant states");
+    for (const tl::ClosedLoopMode& m : lin.modes) {
+      const double mag = std::abs(m.s);
+      std::printf("%12.4f %12.4f %10.4f %10.3f  %s\n", m.s.real(), m.s.imag(), mag,
+                  mag > 0 ? -m.s.real() / mag : 0.0, m.dominant.c_str());
+    }
+  } catch (const tl::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -101,6 +126,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   run->add_option("--set", sets, "override a scenario key, KEY=VALUE (repeatable), e.g. controller.h_d_m=2.5")
       ->take_all();
+
+  std::string lin_scenario = "paper";
+  std::vector<std::string> lin_sets;
+  CLI::App* lin = app.add_subcommand("linearize", "Eigenvalues of the closed loop about hover (static level deck)");
+  lin->add_option("scenario", lin_scenario, "built-in name or YAML file (default: paper)");
+  lin->add_option("--set", lin_sets, "override a scenario key, KEY=VALUE (repeatable)")->take_all();
 
   std::string show;
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
@@ -133,5 +164,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (*lin) return Linearize(lin_scenario, lin_sets);
   return Run(scenario, out_dir, sets);
 }

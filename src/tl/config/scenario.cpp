@@ -65,6 +65,10 @@ void ReadShip(YamlSection sec, DeckMotionParams* ship) {
 
 void ReadController(YamlSection sec, Scenario* s) {
   ControllerParams& c = s->controller;
+  // The autopilot's own model of the vehicle: the helicopter's values unless overridden
+  // here (model mismatch, for robustness studies).
+  c.model = s->plant.heli;
+  ReadHelicopter(sec.Child("model"), &c.model);
   std::string hlc = "transient_aware";
   sec.Choice("hlc", &hlc, {"paper", "transient_aware"});
   c.hlc.formulation = hlc == "paper" ? HlcFormulation::kPaper : HlcFormulation::kTransientAware;
@@ -194,7 +198,6 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   ReadHelicopter(top.Child("helicopter"), &s.plant.heli);
   ReadShip(top.Child("ship"), &s.ship);
   ReadController(top.Child("controller"), &s);
-  s.controller.model = s.plant.heli;  // the autopilot's model: nominal = truth for now
 
   YamlSection ol = top.Child("open_loop");
   ol.String("inputs_csv", &s.open_loop_csv);
