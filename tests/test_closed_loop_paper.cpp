@@ -13,21 +13,23 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
+// The issues' bounds over t >= settle: attitude 0.5 deg per axis, height 1 cm, the
+// paper's excursion bounds 0.4 m in x and 0.2 m in y; every E21 solve met its moment.
+void ExpectIssueBounds(const tl::Scenario& s, const tl::WindowMetrics& m) {
+  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 0.5) << "axis " << i;
+  EXPECT_LE(m.max_abs_z_err_m, 0.01);
+  EXPECT_LE(m.max_abs_x_rel_m, 0.4);
+  EXPECT_LE(m.max_abs_y_rel_m, 0.2);
+  EXPECT_EQ(m.hlc_failures, 0);
+  EXPECT_LT(m.hlc_max_residual_Nm, s.controller.hlc.residual_tol_Nm);
+}
+
 TEST(ClosedLoopPaper, MeetsTheIssueBoundsAfterSettle) {
   const tl::Scenario s = tl::LoadScenario("paper");
   const tl::RunResult r = tl::Simulate(s, nullptr);
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_DOUBLE_EQ(r.sim_time_s, 20.0);
-  const tl::WindowMetrics& m = r.settled;
-  // Issue bounds over t >= 4 s: attitude 0.5 deg per axis, height 1 cm, the paper's
-  // excursion bounds 0.4 m in x and 0.2 m in y.
-  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 0.5) << "axis " << i;
-  EXPECT_LE(m.max_abs_z_err_m, 0.01);
-  EXPECT_LE(m.max_abs_x_rel_m, 0.4);
-  EXPECT_LE(m.max_abs_y_rel_m, 0.2);
-  // Every E21 solve met the required moment.
-  EXPECT_EQ(m.hlc_failures, 0);
-  EXPECT_LT(m.hlc_max_residual_Nm, s.controller.hlc.residual_tol_Nm);
+  ExpectIssueBounds(s, r.settled);
 }
 
 TEST(ClosedLoopPaper, NoInputPastItsLimitsOverTheWholeRun) {
@@ -130,12 +132,7 @@ TEST(ClosedLoopPaperLong, BoundedAndNotGrowingOver120s) {
   tl::MemorySink rows;
   const tl::RunResult r = tl::Simulate(s, &rows);
   ASSERT_TRUE(r.ok) << r.reason;
-  const tl::WindowMetrics& m = r.settled;
-  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 0.5) << "axis " << i;
-  EXPECT_LE(m.max_abs_z_err_m, 0.01);
-  EXPECT_LE(m.max_abs_x_rel_m, 0.4);
-  EXPECT_LE(m.max_abs_y_rel_m, 0.2);
-  EXPECT_EQ(m.hlc_failures, 0);
+  ExpectIssueBounds(s, r.settled);
   // No growth: the last 30 s stay within the excursion of 4-34 s.
   const Excursion early = MaxExcursion(rows.rows, 4.0, 34.0);
   const Excursion late = MaxExcursion(rows.rows, 90.0, 120.0);
