@@ -16,6 +16,16 @@ target_link_libraries(tl_plant PUBLIC tl_model tl_ship)
 add_library(tl_control control/llc.cpp control/hlc.cpp)
 target_link_libraries(tl_control PUBLIC tl_model)
 
+# Sensing (issue 4): sensor models and estimation, libraries of their own. estimation/
+# must not link plant/: it sees measurements only. Each exists once it has sources.
+foreach(lib sensors estimation)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*.cpp)
+  if(_src)
+    add_library(tl_${lib} ${_src})
+    target_link_libraries(tl_${lib} PUBLIC tl_common)
+  endif()
+endforeach()
+
 # Built-in scenarios: the YAML files under scenarios/ compiled into the program.
 set(TL_BUILTINS paper paper-literal paper-long)
 set(_builtin_src ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
