@@ -92,7 +92,13 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     const CableGeometry cable = ComputeCable(heli, PosN(x), R_NH, deck.p_NS_N);
     const HelicopterEstimate est = TrueEstimate(x, R_NH);
     const CableMeasurement meas = TrueCable(cable);
+    const Vec3 l_meas_B = UnitFromAngles(meas.alpha_rad, meas.beta_rad);
     const bool settled = t >= s.settle_s - 1e-12;
+    // Applies f to the whole-run metrics and, once settled, to the settled window's.
+    const auto record = [&](auto&& f) {
+      f(res.whole);
+      if (settled) f(res.settled);
+    };
     bool new_command = false;
     if (open_loop) {
       const size_t before = csv_cursor;
@@ -104,54 +110,43 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
           res.ok = false; res.reason = At("HLC output not usable (invalid input)", t); break;
         }
         held = hlc.output();
-        const bool met = held.status == HlcStatus::kMet;
-        res.whole.AddSolve(met, held.residual_Nm, held.iterations);
-        if (settled) res.settled.AddSolve(met, held.residual_Nm, held.iterations);
         // A limit counts as saturating when the solve sits on it (for F: away from
         // its preferred value, which may itself be a limit).
+        const bool sat_offset = held.at_bound[0] || held.at_bound[1];
+        const bool sat_dped = held.at_bound[3];
         const bool sat_F = held.at_bound[2] && held.tension_N != s.controller.hlc.tension_pref_N;
-        const bool sat[3] = {held.at_bound[0] || held.at_bound[1], held.at_bound[3], sat_F};
-        const int slot_of[3] = {5, 3, 4};  // setpoint_offset, dped, F
-        for (int i = 0; i < 3; ++i) {
-          const int slot = slot_of[i];
-          if (sat[i]) {
-            ++res.whole.saturations[slot];
-            if (settled) ++res.settled.saturations[slot];
-          }
-        }
+        record([&](WindowMetrics& m) {
+          m.AddSolve(held.status == HlcStatus::kMet, held.residual_Nm, held.iterations);
+          m.saturations[5] += sat_offset;  // setpoint_offset
+          m.saturations[3] += sat_dped;
+          m.saturations[4] += sat_F;
+        });
       }
       if (k % s.llc_every == 0) {
         PositionReference ref;
         ref.p_N = Vec3(held.x_d_m, held.y_d_m, z_ref);
         ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2]);
         ref.a_N = Vec3(0.0, 0.0, deck.a_NS_N[2]);
-        if (!llc.Update(est, ref, held.dped, held.tension_N, cable.l_B)) {
+        if (!llc.Update(est, ref, held.dped, held.tension_N, l_meas_B)) {
           res.ok = false; res.reason = At("LLC output not usable (non-finite)", t); break;
         }
         const LlcOutput& lo = llc.output();
         u = {lo.abc[0], lo.abc[1], lo.abc[2], held.dped, held.tension_N};
-        for (int i = 0; i < 3; ++i) {
-          if (lo.saturated[i]) {
-            ++res.whole.saturations[i];
-            if (settled) ++res.settled.saturations[i];
-          }
-        }
+        record([&](WindowMetrics& m) {
+          for (int i = 0; i < 3; ++i) m.saturations[i] += lo.saturated[i];
+        });
         new_command = true;
       }
     }
     // The plant clamps a negative tension command to zero; count each such command.
-    if (new_command && u.tension_N < 0.0) {
-      ++res.whole.negative_tension_clamps;
-      if (settled) ++res.settled.negative_tension_clamps;
-    }
+    if (new_command && u.tension_N < 0.0) record([](WindowMetrics& m) { ++m.negative_tension_clamps; });
 
     // Log and metrics.
     if (sink != nullptr && k % s.output_every == 0) {
       const Vec3 p_d = open_loop ? Vec3(kNaN, kNaN, kNaN) : Vec3(held.x_d_m, held.y_d_m, z_ref);
       sink->Add({t, x, u, p_d, deck, open_loop ? kNaN : held.residual_Nm});
     }
-    res.whole.AddTick(err, u);
-    if (settled) res.settled.AddTick(err, u);
+    record([&](WindowMetrics& m) { m.AddTick(err, u); });
     if (k == s.steps) break;
 
     // Integrate one step with the inputs held.
