@@ -54,7 +54,7 @@ TEST(TetherGeometry, ExactMeasurementsRecoverTheDeckAlongThePaperRun) {
   ASSERT_TRUE(run.ok) << run.reason;
   ASSERT_GT(sink.rows.size(), 100u);
   const tl::HelicopterParams& heli = s.plant.heli;
-  double worst_pos = 0.0, worst_roll = 0.0, worst_pitch = 0.0, worst_cond = 1.0;
+  double worst_pos = 0.0, worst_roll = 0.0, worst_pitch = 0.0, worst_cond = 1.0, max_tilt = 0.0;
   double roll_prev = 0.0, pitch_prev = 0.0;
   int not_ok = 0;
   for (const tl::LogRow& row : sink.rows) {
@@ -76,18 +76,20 @@ TEST(TetherGeometry, ExactMeasurementsRecoverTheDeckAlongThePaperRun) {
     worst_pitch =
         std::max(worst_pitch, std::abs(tl::WrapAngle(r.pitch_rad - row.deck.euler_rad[1])));
     worst_cond = std::min(worst_cond, r.conditioning);
+    max_tilt = std::max({max_tilt, std::abs(row.deck.euler_rad[0]), std::abs(row.deck.euler_rad[1])});
     roll_prev = r.roll_rad;
     pitch_prev = r.pitch_rad;
   }
   EXPECT_EQ(not_ok, 0);
+  EXPECT_GT(max_tilt, 1.0 * kDeg);  // the deck does roll/pitch, so the check has content
   // The bounds; the arithmetic is a handful of products of O(10 m) terms, so the
   // position error is ~1e-15 m and the angle errors ~1e-16 rad / conditioning.
   EXPECT_LE(worst_pos, 1e-9);
   EXPECT_LE(worst_roll, 1e-9);
   EXPECT_LE(worst_pitch, 1e-9);
   std::printf("paper run, %zu samples: worst |p_S err| %.3g m, roll %.3g rad, pitch %.3g rad, "
-              "min conditioning %.4f\n",
-              sink.rows.size(), worst_pos, worst_roll, worst_pitch, worst_cond);
+              "min conditioning %.4f, max deck tilt %.2f deg\n",
+              sink.rows.size(), worst_pos, worst_roll, worst_pitch, worst_cond, max_tilt / kDeg);
   testing::Test::RecordProperty("worst_pos_err_m", std::to_string(worst_pos));
   testing::Test::RecordProperty("worst_roll_err_rad", std::to_string(worst_roll));
   testing::Test::RecordProperty("worst_pitch_err_rad", std::to_string(worst_pitch));
