@@ -8,10 +8,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "tl/sensors/sensor_channel.h"
+#include "tl/sensors/sensor_suite.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -412,6 +414,51 @@ TEST(SensorChannel, ValidateThrowsNamingTheField) {
                     "dropout_windows[0]");
   ExpectThrowNaming([](P* p) { p->dropout_prob = 1.5; }, "dropout_prob");
   ExpectThrowNaming([](P* p) { p->dropout_prob = std::nan(""); }, "dropout_prob");
+}
+
+TEST(SensorSuite, DefaultsAtTheSimulatorTick) {
+  const tl::SensorSuiteParams s = tl::DefaultSensorSuiteParams(0.01);
+  EXPECT_NO_THROW(s.Validate());
+  EXPECT_EQ(s.gnss_position.every_ticks, 10);  // 10 Hz
+  EXPECT_EQ(s.gnss_position.latency_ticks, 8);  // 80 ms
+  EXPECT_EQ(s.gnss_position.sigma, V3(0.01, 0.01, 0.02));
+  EXPECT_EQ(s.ahrs_euler.every_ticks, 1);
+  EXPECT_EQ(s.cable_angles_deck.every_ticks, 2);
+  EXPECT_EQ(s.cable_angles_deck.latency_ticks, 3);
+  EXPECT_EQ(s.ship_heading.every_ticks, 10);
+  EXPECT_EQ(s.ship_heading.latency_ticks, 10);
+  EXPECT_EQ(s.cable_length.quantum[0], 0.001);
+  EXPECT_DOUBLE_EQ(s.cable_angles_heli.quantum[0], 2.0 * std::numbers::pi / 16384.0);
+  // A finer tick keeps the rates; a tick so fine that a latency exceeds the line throws.
+  const tl::SensorSuiteParams f = tl::DefaultSensorSuiteParams(0.005);
+  EXPECT_EQ(f.gnss_position.every_ticks, 20);
+  EXPECT_EQ(f.gnss_position.latency_ticks, 16);
+  EXPECT_THROW(tl::DefaultSensorSuiteParams(0.001), std::invalid_argument);
+  EXPECT_THROW(tl::DefaultSensorSuiteParams(0.0), std::invalid_argument);
+  const tl::SensorSuiteParams i = tl::IdealSensorSuiteParams(0.01);
+  EXPECT_TRUE(i.gnss_position.ideal && i.ship_heading.ideal && i.cable_angles_deck.ideal);
+  // Validate names the sensor.
+  tl::SensorSuiteParams bad = s;
+  bad.body_rates.every_ticks = 0;
+  try {
+    bad.Validate();
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("body_rates"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("every_ticks"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SensorSuite, ChannelsSeededApart) {
+  tl::SensorSuiteState a;
+  a.Seed(99);
+  EXPECT_NE(a.gnss_position.rng(), a.gnss_velocity.rng());
+  tl::SensorSuiteState b;
+  b.Seed(99);
+  b.gnss_position.rng();
+  b.gnss_velocity.rng();
+  EXPECT_EQ(a.ahrs_euler.rng, b.ahrs_euler.rng);
+  EXPECT_EQ(a.gnss_position.rng, b.gnss_position.rng);
 }
 
 }  // namespace

@@ -1,0 +1,140 @@
+#include "tl/sensors/sensor_suite.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tl {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Whole ticks nearest to a duration; the sample period is at least one tick.
+int Ticks(double duration_s, double tick_s, int min_ticks, const char* what) {
+  const double n = std::round(duration_s / tick_s);
+  if (n > kSensorMaxLatencyTicks && min_ticks == 0) {
+    throw std::invalid_argument(std::string("DefaultSensorSuiteParams: ") + what + " of " +
+                                std::to_string(duration_s) + " s is more than " +
+                                std::to_string(kSensorMaxLatencyTicks) + " ticks of " +
+                                std::to_string(tick_s) + " s");
+  }
+  return n < min_ticks ? min_ticks : static_cast<int>(n);
+}
+
+template <int N>
+SensorChannelParams<N> Channel(double tick_s, double rate_hz, double latency_s, const char* what) {
+  SensorChannelParams<N> p;
+  p.tick_s = tick_s;
+  p.every_ticks = Ticks(1.0 / rate_hz, tick_s, 1, what);
+  p.latency_ticks = Ticks(latency_s, tick_s, 0, what);
+  return p;
+}
+
+template <int N>
+void ValidateNamed(const SensorChannelParams<N>& p, const char* name) {
+  try {
+    p.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("SensorSuiteParams.") + name + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void SensorSuiteParams::Validate() const {
+  ValidateNamed(gnss_position, "gnss_position");
+  ValidateNamed(gnss_velocity, "gnss_velocity");
+  ValidateNamed(ahrs_euler, "ahrs_euler");
+  ValidateNamed(body_rates, "body_rates");
+  ValidateNamed(cable_length, "cable_length");
+  ValidateNamed(cable_angles_heli, "cable_angles_heli");
+  ValidateNamed(cable_angles_deck, "cable_angles_deck");
+  ValidateNamed(ship_heading, "ship_heading");
+}
+
+void SensorSuiteState::Seed(std::uint64_t run_seed) {
+  gnss_position.Seed(run_seed, kChanGnssPosition);
+  gnss_velocity.Seed(run_seed, kChanGnssVelocity);
+  ahrs_euler.Seed(run_seed, kChanAhrsEuler);
+  body_rates.Seed(run_seed, kChanBodyRates);
+  cable_length.Seed(run_seed, kChanCableLength);
+  cable_angles_heli.Seed(run_seed, kChanCableAnglesHeli);
+  cable_angles_deck.Seed(run_seed, kChanCableAnglesDeck);
+  ship_heading.Seed(run_seed, kChanShipHeading);
+}
+
+SensorSuiteParams DefaultSensorSuiteParams(double tick_s) {
+  if (!(std::isfinite(tick_s) && tick_s > 0.0)) {
+    throw std::invalid_argument("DefaultSensorSuiteParams: tick_s must be finite and > 0");
+  }
+  SensorSuiteParams s;
+
+  // GNSS position, RTK fixed: dual-frequency RTK receivers of the u-blox ZED-F9P /
+  // Septentrio mosaic / Trimble class specify ~1 cm + 1 ppm horizontal and ~1.5-2 cm
+  // vertical; taken as sigma 1 cm N/E, 2 cm D. Navigation rate 10 Hz (up to 20 Hz on
+  // this class); output latency 50-100 ms -> 80 ms. Slow multipath/ambiguity error as a
+  // walk of 1 mm/sqrt(s) (1 cm after 100 s) [decision].
+  s.gnss_position = Channel<3>(tick_s, 10.0, 0.08, "gnss_position latency");
+  s.gnss_position.sigma << 0.01, 0.01, 0.02;
+  s.gnss_position.bias_walk_sigma_per_sqrt_s << 0.001, 0.001, 0.001;
+
+  // GNSS velocity from Doppler: the same receivers specify 0.05 m/s (ZED-F9P: 0.05 m/s);
+  // same rate and latency as the position solution.
+  s.gnss_velocity = Channel<3>(tick_s, 10.0, 0.08, "gnss_velocity latency");
+  s.gnss_velocity.sigma << 0.05, 0.05, 0.05;
+
+  // AHRS attitude, tactical-grade MEMS AHRS/INS (VectorNav VN-200/VN-300, SBG Ellipse,
+  // Xsens MTi-600 class): roll/pitch 0.05-0.1 deg -> 0.05 deg; GNSS-aided heading ~0.1-0.2
+  // deg -> 0.1 deg. Output at 100-200 Hz -> 100 Hz; one 10 ms frame of latency.
+  s.ahrs_euler = Channel<3>(tick_s, 100.0, 0.01, "ahrs_euler latency");
+  s.ahrs_euler.sigma << 0.05 * kDeg, 0.05 * kDeg, 0.1 * kDeg;
+
+  // Body rates, MEMS gyros of the same class: noise density ~0.0035 deg/s/sqrt(Hz)
+  // (VN-100/200 datasheet) over a ~50 Hz bandwidth -> 0.025 deg/s, taken as 0.03 deg/s;
+  // in-run bias stability 5-10 deg/h -> a bias walk of 3e-4 deg/s/sqrt(s) (about 10 deg/h
+  // after 100 s). 100 Hz, no latency beyond the tick.
+  s.body_rates = Channel<3>(tick_s, 100.0, 0.0, "body_rates latency");
+  s.body_rates.sigma.setConstant(0.03 * kDeg);
+  s.body_rates.bias_walk_sigma_per_sqrt_s.setConstant(3e-4 * kDeg);
+
+  // Cable length from the winch drum encoder: ~1 mm resolution of the paid-out length
+  // (incremental encoder on the drum) -> quantum 1 mm; drum layering and stretch as 2 mm
+  // noise [decision]. 100 Hz, no latency (on board with the winch).
+  s.cable_length = Channel<1>(tick_s, 100.0, 0.0, "cable_length latency");
+  s.cable_length.sigma << 0.002;
+  s.cable_length.quantum << 0.001;
+
+  // Cable angles at the helicopter end: absolute magnetic encoders on the cable gimbal,
+  // 14 bit (AMS AS5048A class; 12-16 bit is typical) -> quantum 2 pi / 2^14 = 0.022 deg;
+  // integral nonlinearity plus gimbal play ~0.05 deg noise. 100 Hz, no latency.
+  const double q14 = 2.0 * 3.14159265358979323846 / 16384.0;
+  s.cable_angles_heli = Channel<2>(tick_s, 100.0, 0.0, "cable_angles_heli latency");
+  s.cable_angles_heli.sigma.setConstant(0.05 * kDeg);
+  s.cable_angles_heli.quantum.setConstant(q14);
+
+  // Cable angles at the deck end: the same encoders, but read on the ship and sent up over
+  // the data link: 50 Hz and 30 ms of link latency [decision].
+  s.cable_angles_deck = Channel<2>(tick_s, 50.0, 0.03, "cable_angles_deck latency");
+  s.cable_angles_deck.sigma.setConstant(0.05 * kDeg);
+  s.cable_angles_deck.quantum.setConstant(q14);
+
+  // Ship heading from the ship's gyrocompass (fibre-optic marine gyrocompass class, ~0.1
+  // deg secant latitude; NMEA HDT output at 1-10 Hz -> 10 Hz), sent over the data link:
+  // 100 ms latency [decision].
+  s.ship_heading = Channel<1>(tick_s, 10.0, 0.1, "ship_heading latency");
+  s.ship_heading.sigma << 0.1 * kDeg;
+
+  s.Validate();
+  return s;
+}
+
+SensorSuiteParams IdealSensorSuiteParams(double tick_s) {
+  SensorSuiteParams s = DefaultSensorSuiteParams(tick_s);
+  s.gnss_position.ideal = s.gnss_velocity.ideal = s.ahrs_euler.ideal = s.body_rates.ideal = true;
+  s.cable_length.ideal = s.cable_angles_heli.ideal = s.cable_angles_deck.ideal = true;
+  s.ship_heading.ideal = true;
+  return s;
+}
+
+}  // namespace tl
