@@ -1,36 +1,15 @@
 // The step functions allocate nothing: a counting global operator new around each call.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "allocation_counter.h"
 #include "tl/config/scenario.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
 #include "tl/plant/plant.h"
 
 namespace {
-std::atomic<long> g_allocations{0};
-int* volatile g_escape = nullptr;  // keeps the self-check's allocation from being elided
-}  // namespace
 
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
-namespace {
-
-template <class F>
-long AllocationsDuring(F&& f) {
-  const long before = g_allocations.load();
-  f();
-  return g_allocations.load() - before;
-}
+using tl::testing::AllocationsDuring;
 
 TEST(NoAllocation, PlantLlcHlcAndRk4) {
   for (const char* name : {"paper", "paper-literal"}) {
@@ -61,10 +40,7 @@ TEST(NoAllocation, PlantLlcHlcAndRk4) {
     EXPECT_EQ(AllocationsDuring([&] { llc.Update(est, ref, h.dped, h.tension_N, cable.l_B); }), 0) << name;
   }
   // The counter itself works.
-  EXPECT_GT(AllocationsDuring([] {
-    g_escape = new int(3);
-    delete g_escape;
-  }), 0);
+  EXPECT_GT(tl::testing::SelfCheckAllocations(), 0);
 }
 
 }  // namespace

@@ -15,21 +15,9 @@
 #include "tl/sensors/sensor_channel.h"
 #include "tl/sensors/sensor_suite.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-int* volatile g_escape = nullptr;  // keeps the self-check's allocation from being elided
-}  // namespace
+#include "allocation_counter.h"
 
-// GCC's -Wmismatched-new-delete sees malloc/free through the replaced operators and warns
-// although the pair is consistent.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using tl::testing::g_allocations;
 
 namespace {
 
@@ -339,10 +327,7 @@ TEST(SensorChannel, SameSeedReplaysBitwiseDifferentIdsDiffer) {
 }
 
 TEST(SensorChannel, StepAllocatesNothing) {
-  const long before_self = g_allocations.load();
-  g_escape = new int(1);
-  delete g_escape;
-  ASSERT_EQ(g_allocations.load() - before_self, 1) << "the counting operator new is not in use";
+  ASSERT_EQ(tl::testing::SelfCheckAllocations(), 1) << "the counting operator new is not in use";
 
   const SensorChannelParams<3> p3 = Busy3();
   SensorChannelParams<1> p1;
