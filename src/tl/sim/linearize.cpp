@@ -59,7 +59,7 @@ Linearization LinearizeClosedLoop(Scenario s) {
     lin.A.col(j) = (Step(s, xp) - Step(s, xm)) / (2.0 * kH);
   }
 
-  // Eigenvalues in continuous time, each named by its two largest eigenvector entries.
+  // Eigenvalues in continuous time, each named by its three largest eigenvector entries.
   const Eigen::EigenSolver<Eigen::Matrix<double, 13, 13>> es(lin.A);
   for (int i = 0; i < 13; ++i) {
     const std::complex<double> lambda = es.eigenvalues()[i];
