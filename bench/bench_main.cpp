@@ -8,6 +8,7 @@
 #include "tl/control/llc.h"
 #include "tl/plant/plant.h"
 #include "tl/sim/simulator.h"
+#include "tl/sim/truth_adapter.h"
 
 namespace {
 
@@ -26,12 +27,8 @@ struct Fixture {
     const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
     const tl::CableGeometry c = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
     l_B = c.l_B;
-    est.p_NH_N = tl::PosN(x);
-    est.v_NH_N = R * tl::VelB(x);
-    est.euler_rad = tl::Euler(x);
-    est.w_NH_H = tl::RateB(x);
-    tl::AnglesFromUnit(c.l_B, &cable.alpha_rad, &cable.beta_rad);
-    cable.length_m = c.length_m;
+    est = tl::TrueEstimate(x, R);
+    cable = tl::TrueCable(c);
   }
 };
 

@@ -16,6 +16,7 @@
 #include "tl/model/helicopter_model.h"
 #include "tl/plant/plant.h"
 #include "tl/ship/deck_motion.h"
+#include "tl/sim/truth_adapter.h"
 
 namespace {
 
@@ -54,8 +55,7 @@ Scene MakeScene(const tl::ControllerParams& cp, double t, const Vec3& att_offset
   s.est.r_fb = 0.01;
   const Mat3 R = tl::RotationFromEuler(s.est.euler_rad);
   s.cable = tl::ComputeCable(cp.model, s.est.p_NH_N, R, s.deck.p_NS_N);
-  s.meas.length_m = s.cable.length_m;
-  tl::AnglesFromUnit(s.cable.l_B, &s.meas.alpha_rad, &s.meas.beta_rad);
+  s.meas = tl::TrueCable(s.cable);
   return s;
 }
 
@@ -268,8 +268,7 @@ TEST(Hlc, UnreachableMomentWithCableAlongBodyZIsReportedUnmet) {
         const Mat3 R = tl::RotationFromEuler(s.est.euler_rad);
         s.est.p_NH_N = s.deck.p_NS_N - R * (cp.model.r_HC_H + Vec3(0.0, 0.0, 1.5));
         s.cable = tl::ComputeCable(cp.model, s.est.p_NH_N, R, s.deck.p_NS_N);
-        s.meas.length_m = s.cable.length_m;
-        tl::AnglesFromUnit(s.cable.l_B, &s.meas.alpha_rad, &s.meas.beta_rad);
+        s.meas = tl::TrueCable(s.cable);
         ASSERT_LT((s.cable.l_B - Vec3::UnitZ()).norm(), 1e-12);  // the geometry intended
         tl::HigherLevelController hlc(cp);
         hlc.Reset(s.est, s.deck);
@@ -323,10 +322,8 @@ TEST(Hlc, PaperFormulationTrimsLevelHover) {
   tl::HelicopterEstimate est;
   est.p_NH_N = Vec3(0.0, 0.0, -cp.h_d_m);
   const tl::DeckState deck{};
-  tl::CableMeasurement meas;
-  const tl::CableGeometry c = tl::ComputeCable(cp.model, est.p_NH_N, Mat3::Identity(), Vec3::Zero());
-  meas.length_m = c.length_m;
-  tl::AnglesFromUnit(c.l_B, &meas.alpha_rad, &meas.beta_rad);
+  const tl::CableMeasurement meas =
+      tl::TrueCable(tl::ComputeCable(cp.model, est.p_NH_N, Mat3::Identity(), Vec3::Zero()));
   tl::HigherLevelController hlc(cp);
   hlc.Reset(est, deck);
   ASSERT_TRUE(hlc.Update(est, deck, meas));

@@ -6,6 +6,7 @@
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
 #include "tl/plant/plant.h"
+#include "tl/sim/truth_adapter.h"
 
 namespace {
 
@@ -22,12 +23,8 @@ TEST(NoAllocation, PlantLlcHlcAndRk4) {
     hlc.Reset({}, deck);
     const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
     const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
-    tl::HelicopterEstimate est;
-    est.p_NH_N = tl::PosN(x);
-    est.euler_rad = tl::Euler(x);
-    est.w_NH_H = tl::RateB(x);
-    tl::CableMeasurement meas;
-    tl::AnglesFromUnit(cable.l_B, &meas.alpha_rad, &meas.beta_rad);
+    const tl::HelicopterEstimate est = tl::TrueEstimate(x, R);
+    const tl::CableMeasurement meas = tl::TrueCable(cable);
     tl::StateVec xd;
     const tl::Inputs u{0.01, -0.01, -1.0, -0.04, 60.0};
     EXPECT_EQ(AllocationsDuring([&] { tl::PlantDerivative(s.plant, x, u, deck.p_NS_N, &xd); }), 0) << name;

@@ -14,6 +14,7 @@
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
 #include "tl/model/helicopter_model.h"
+#include "tl/sim/truth_adapter.h"
 #include "tl/plant/plant.h"
 #include "tl/ship/deck_motion.h"
 
@@ -138,9 +139,7 @@ TEST_P(PlantTrim, LlcAndHlcInputsGiveZeroDerivative) {
   tl::HelicopterEstimate est;
   est.p_NH_N = p;
   const tl::CableGeometry cable = tl::ComputeCable(h, p, Mat3::Identity(), anchor);
-  tl::CableMeasurement meas;
-  meas.length_m = cable.length_m;
-  tl::AnglesFromUnit(cable.l_B, &meas.alpha_rad, &meas.beta_rad);
+  const tl::CableMeasurement meas = tl::TrueCable(cable);
 
   tl::HigherLevelController hlc(cp);
   hlc.Reset(est, deck);

@@ -45,5 +45,6 @@ add_library(tl_config config/scenario.cpp config/yaml_reader.cpp config/inputs_c
 target_include_directories(tl_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tl_config PUBLIC tl_plant tl_control PRIVATE yaml-cpp)
 
-add_library(tl_sim sim/simulator.cpp sim/metrics.cpp sim/output.cpp sim/linearize.cpp)
+add_library(tl_sim sim/simulator.cpp sim/metrics.cpp sim/output.cpp sim/linearize.cpp
+            sim/truth_adapter.cpp)
 target_link_libraries(tl_sim PUBLIC tl_config tl_plant tl_control PRIVATE nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
+#include "tl/sim/truth_adapter.h"
 
 namespace tl {
 
@@ -19,24 +20,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kPitchLimit_rad = (90.0 - 5.0) * kDegToRad;
-
-// Truth adapter: what a perfect sensor suite would hand the autopilot.
-HelicopterEstimate TrueEstimate(const StateVec& x, const Mat3& R_NH) {
-  HelicopterEstimate e;
-  e.p_NH_N = PosN(x);
-  e.v_NH_N = R_NH * VelB(x);
-  e.euler_rad = Euler(x);
-  e.w_NH_H = RateB(x);
-  e.r_fb = x[idx::kRfb];
-  return e;
-}
-
-CableMeasurement TrueCable(const CableGeometry& c) {
-  CableMeasurement m;
-  AnglesFromUnit(c.l_B, &m.alpha_rad, &m.beta_rad);
-  m.length_m = c.length_m;
-  return m;
-}
 
 std::string At(const char* what, double t) {
   std::ostringstream s;
