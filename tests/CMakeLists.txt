@@ -5,8 +5,7 @@ file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${_tests})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE tl_sim GTest::gtest_main
-                        $<TARGET_NAME_IF_EXISTS:tl_sensors> $<TARGET_NAME_IF_EXISTS:tl_estimation>)
+  target_link_libraries(${name} PRIVATE tl_sim GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              TL_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name})

@@ -16,18 +16,18 @@ target_link_libraries(tl_plant PUBLIC tl_model tl_ship)
 add_library(tl_control control/llc.cpp control/hlc.cpp)
 target_link_libraries(tl_control PUBLIC tl_model)
 
-# Sensing (issue 4): sensor models and estimation, libraries of their own. estimation/
-# must not link plant/: it sees measurements only. Each exists once it has sources.
-foreach(lib sensors estimation)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*.cpp)
-  if(_src)
-    add_library(tl_${lib} ${_src})
-    target_link_libraries(tl_${lib} PUBLIC tl_common)
-  endif()
-endforeach()
+# Sensing (issue 4): the sensor models, and the autopilot's estimation, which sees
+# measurements only: estimation/ links common/ (and includes the controller's plain types),
+# never plant/.
+add_library(tl_sensors sensors/sensor_channel.cpp sensors/sensor_suite.cpp)
+target_link_libraries(tl_sensors PUBLIC tl_common)
+
+file(GLOB _estimation_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/estimation/*.cpp)
+add_library(tl_estimation ${_estimation_src})
+target_link_libraries(tl_estimation PUBLIC tl_common)
 
 # Built-in scenarios: the YAML files under scenarios/ compiled into the program.
-set(TL_BUILTINS paper paper-literal paper-long)
+set(TL_BUILTINS paper paper-literal paper-long paper-measured)
 set(_builtin_src ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 set(_builtin_files)
 foreach(name ${TL_BUILTINS})
@@ -43,7 +43,7 @@ add_custom_command(
 
 add_library(tl_config config/scenario.cpp config/yaml_reader.cpp config/inputs_csv.cpp ${_builtin_src})
 target_include_directories(tl_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tl_config PUBLIC tl_plant tl_control PRIVATE yaml-cpp)
+target_link_libraries(tl_config PUBLIC tl_plant tl_control tl_sensors tl_estimation PRIVATE yaml-cpp)
 
 add_library(tl_sim sim/simulator.cpp sim/metrics.cpp sim/output.cpp sim/linearize.cpp
             sim/truth_adapter.cpp)

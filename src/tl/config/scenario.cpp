@@ -1,5 +1,7 @@
 #include "tl/config/scenario.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,16 +14,163 @@ namespace tl {
 
 namespace {
 
-// Ticks of dt_s in period_s; the period must be a whole multiple of dt_s.
-long long TicksOf(const YamlSection& sec, const char* key, double period_s, double dt_s) {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Ticks of dt_s in period_s; the period must be a whole multiple (>= min_ticks) of dt_s.
+long long TicksOf(const YamlSection& sec, const char* key, double period_s, double dt_s,
+                  long long min_ticks = 1) {
   const double n = period_s / dt_s;
   const double r = std::round(n);
-  if (r < 1.0 || std::abs(n - r) > 1e-9 * std::max(1.0, r)) {
+  if (r < static_cast<double>(min_ticks) || std::abs(n - r) > 1e-9 * std::max(1.0, r)) {
     std::ostringstream s;
-    s << "period " << period_s << " s is not a whole multiple of sim.dt_s = " << dt_s << " s";
+    s << (min_ticks > 0 ? "period " : "time ") << period_s
+      << " s is not a whole multiple of sim.dt_s = " << dt_s << " s";
+    if (min_ticks > 1) s << " of at least " << min_ticks << " steps";
     sec.FailAtKey(key, s.str());
   }
   return static_cast<long long>(r);
+}
+
+// Keys of one sensor: timing, dropout and, in the sensor's unit u (values converted to SI
+// by to_si), sigma_u, bias_u, bias_walk_u_per_sqrt_s, quantum_u.
+template <int N>
+void ReadSensor(YamlSection sec, const std::string& u, double to_si, double dt_s,
+                SensorChannelParams<N>* p) {
+  double rate_hz = 1.0 / p->sample_dt_s(), latency_s = p->latency_ticks * dt_s;
+  sec.Number("rate_hz", &rate_hz, Range::Positive());
+  if (sec.Has("rate_hz")) p->every_ticks = static_cast<int>(TicksOf(sec, "rate_hz", 1.0 / rate_hz, dt_s));
+  sec.Number("latency_s", &latency_s, Range::NonNegative());
+  if (sec.Has("latency_s")) {
+    const long long n = TicksOf(sec, "latency_s", latency_s, dt_s, 0);
+    if (n > kSensorMaxLatencyTicks) {
+      sec.FailAtKey("latency_s", "more than " + std::to_string(kSensorMaxLatencyTicks) + " steps of sim.dt_s");
+    }
+    p->latency_ticks = static_cast<int>(n);
+  }
+  // Noise figures in the sensor's unit.
+  const auto read = [&](const std::string& key, Eigen::Matrix<double, N, 1>* v, Range r) {
+    Eigen::Matrix<double, N, 1> in = *v / to_si;
+    sec.Numbers(key.c_str(), in.data(), N, r);
+    *v = in * to_si;
+  };
+  read("sigma_" + u, &p->sigma, Range::NonNegative());
+  read("bias_" + u, &p->bias, Range::Any());
+  read("bias_walk_" + u + "_per_sqrt_s", &p->bias_walk_sigma_per_sqrt_s, Range::NonNegative());
+  read("quantum_" + u, &p->quantum, Range::NonNegative());
+  sec.Number("dropout_prob", &p->dropout_prob, Range::Closed(0.0, 1.0));
+  sec.Boolean("ideal", &p->ideal);
+  // Scripted dropout windows [start_s, end_s), on the measurement tick.
+  const YAML::Node wins = sec.List("dropout_windows_s");
+  if (wins.size() > static_cast<size_t>(kSensorMaxDropoutWindows)) {
+    sec.FailAtKey("dropout_windows_s", "at most " + std::to_string(kSensorMaxDropoutWindows) + " windows");
+  }
+  if (wins.size() > 0) p->num_dropout_windows = 0;
+  for (size_t i = 0; i < wins.size(); ++i) {
+    const std::string key = sec.KeyPath("dropout_windows_s") + "[" + std::to_string(i) + "]";
+    if (!wins[i].IsSequence() || wins[i].size() != 2) {
+      sec.Fail(wins[i], key, "expected [start_s, end_s]");
+    }
+    const double a = sec.ToNumber(wins[i][0], wins[i], key, Range::NonNegative());
+    const double b = sec.ToNumber(wins[i][1], wins[i], key, Range::NonNegative());
+    if (!(b > a)) sec.Fail(wins[i], key, "end_s must be after start_s");
+    p->dropout_windows[i] = {std::llround(a / dt_s), std::llround(b / dt_s)};
+    ++p->num_dropout_windows;
+  }
+  sec.Finish();
+}
+
+// sensing and estimation: the sensors' defaults for the hardware class at sim.dt_s, the
+// per-sensor keys, then the navigator's filters, whose noise figures follow the sensors.
+void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
+  SensingConfig& c = s->sensing;
+  const double dt = s->sim.dt_s;
+  std::string mode = "truth";
+  sec.Choice("mode", &mode, {"truth", "measured"});
+  c.mode = mode == "measured" ? SensingMode::kMeasured : SensingMode::kTruth;
+  sec.Boolean("ideal", &c.ideal);
+  sec.Number("noise_scale", &c.noise_scale, Range::NonNegative());
+  SensorSuiteParams& p = c.sensors;
+  try {
+    p = c.ideal ? IdealSensorSuiteParams(dt) : DefaultSensorSuiteParams(dt);
+  } catch (const std::invalid_argument& e) {
+    // Only a measured run needs the defaults (a latency beyond the delay line at a tiny dt).
+    if (c.mode == SensingMode::kMeasured) sec.FailAtKey("mode", e.what());
+  }
+  ReadSensor(sec.Child("gnss_position"), "m", 1.0, dt, &p.gnss_position);
+  ReadSensor(sec.Child("gnss_velocity"), "mps", 1.0, dt, &p.gnss_velocity);
+  ReadSensor(sec.Child("ahrs_euler"), "deg", kDeg, dt, &p.ahrs_euler);
+  ReadSensor(sec.Child("body_rates"), "degps", kDeg, dt, &p.body_rates);
+  ReadSensor(sec.Child("cable_length"), "m", 1.0, dt, &p.cable_length);
+  ReadSensor(sec.Child("cable_angles_heli"), "deg", kDeg, dt, &p.cable_angles_heli);
+  ReadSensor(sec.Child("cable_angles_deck"), "deg", kDeg, dt, &p.cable_angles_deck);
+  ReadSensor(sec.Child("ship_heading"), "deg", kDeg, dt, &p.ship_heading);
+  const auto scale = [&](auto& ch) {
+    ch.sigma *= c.noise_scale;
+    ch.bias *= c.noise_scale;
+    ch.bias_walk_sigma_per_sqrt_s *= c.noise_scale;
+  };
+  scale(p.gnss_position), scale(p.gnss_velocity), scale(p.ahrs_euler), scale(p.body_rates);
+  scale(p.cable_length), scale(p.cable_angles_heli), scale(p.cable_angles_deck), scale(p.ship_heading);
+  sec.Finish();
+  if (c.mode == SensingMode::kMeasured) {
+    try {
+      p.Validate();
+    } catch (const std::invalid_argument& e) {
+      sec.FailAtKey("mode", e.what());
+    }
+  }
+
+  // The navigator: its assumed noise is the sensors' (floored: a filter needs some).
+  NavigatorParams& n = c.navigator;
+  n.tick_s = n.heli.tick_s = n.deck.tick_s = dt;
+  n.r_HC_H = s->controller.model.r_HC_H;
+  n.heli_passthrough = c.ideal;
+  const auto floor = [](double v, double lo) { return std::max(v, lo); };
+  for (int i = 0; i < 3; ++i) {
+    n.heli.gnss_pos_sigma_m[i] = floor(p.gnss_position.sigma[i], 1e-3);
+    n.heli.gnss_vel_sigma_mps[i] = floor(p.gnss_velocity.sigma[i], 1e-3);
+    n.deck.meas_sigma[kDeckX + i] = floor(p.gnss_position.sigma[i], 1e-3);
+  }
+  const double tilt = std::sqrt(p.ahrs_euler.sigma.head<2>().squaredNorm() / 2.0 +
+                                p.cable_angles_heli.sigma.squaredNorm() / 2.0 +
+                                p.cable_angles_deck.sigma.squaredNorm() / 2.0);
+  n.deck.meas_sigma[kDeckRoll] = n.deck.meas_sigma[kDeckPitch] = floor(tilt, 1e-4);
+  n.deck.meas_sigma[kDeckYaw] = floor(p.ship_heading.sigma[0], 1e-4);
+  est.Number("degenerate_tol", &n.degenerate_tol, Range::Closed(0.0, 0.99));
+  YamlSection h = est.Child("heli");
+  h.Number("attitude_tau_s", &n.heli.attitude_tau_s, Range::Positive());
+  h.Vector3("accel_noise_psd", &n.heli.accel_noise_psd, Range::Positive());
+  h.Number("max_gnss_age_s", &n.heli.max_gnss_age_s, Range::Positive());
+  h.Number("max_ahrs_age_s", &n.heli.max_ahrs_age_s, Range::Positive());
+  h.Finish();
+  YamlSection d = est.Child("deck");
+  d.Integer("num_modes", &n.deck.num_modes, 1, kDeckMaxModes);
+  std::array<double, kDeckMaxModes> f_hz;
+  for (int i = 0; i < kDeckMaxModes; ++i) f_hz[i] = n.deck.initial_freq_radps[i] / (2.0 * std::numbers::pi);
+  if (d.Has("initial_freq_hz")) {
+    const YAML::Node v = d.List("initial_freq_hz");
+    if (static_cast<int>(v.size()) != n.deck.num_modes) {
+      d.FailAtKey("initial_freq_hz", "expected a list of num_modes = " + std::to_string(n.deck.num_modes) + " numbers");
+    }
+    d.Numbers("initial_freq_hz", f_hz.data(), n.deck.num_modes, Range::Positive());
+  }
+  for (int i = 0; i < kDeckMaxModes; ++i) n.deck.initial_freq_radps[i] = 2.0 * std::numbers::pi * f_hz[i];
+  double fmin = n.deck.min_freq_radps / (2.0 * std::numbers::pi), fmax = n.deck.max_freq_radps / (2.0 * std::numbers::pi);
+  d.Number("min_freq_hz", &fmin, Range::Positive());
+  d.Number("max_freq_hz", &fmax, Range::Positive());
+  n.deck.min_freq_radps = 2.0 * std::numbers::pi * fmin;
+  n.deck.max_freq_radps = 2.0 * std::numbers::pi * fmax;
+  d.Number("gate_sigma", &n.deck.gate_sigma, Range::Positive());
+  d.Number("max_coast_s", &n.deck.max_coast_s, Range::Positive());
+  d.Integer("warmup_samples", &n.deck.warmup_samples, 1, 1000000);
+  d.Finish();
+  // Ranges between fields (frequencies within their bounds, ...) as the filters check them.
+  try {
+    n.Validate();
+  } catch (const std::invalid_argument& e) {
+    est.Fail(YAML::Node(), "estimation", e.what());
+  }
+  est.Finish();
 }
 
 void ReadHelicopter(YamlSection sec, HelicopterParams* p) {
@@ -198,6 +347,10 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   ReadHelicopter(top.Child("helicopter"), &s.plant.heli);
   ReadShip(top.Child("ship"), &s.ship);
   ReadController(top.Child("controller"), &s);
+  int seed = 1;
+  top.Integer("seed", &seed, 0, 2147483647);
+  s.seed = static_cast<std::uint64_t>(seed);
+  ReadSensing(top.Child("sensing"), top.Child("estimation"), &s);
 
   YamlSection ol = top.Child("open_loop");
   ol.String("inputs_csv", &s.open_loop_csv);

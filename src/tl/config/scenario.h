@@ -2,13 +2,16 @@
 // Keys are documented in README ("Scenario keys"); names are a contract.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "tl/config/inputs_csv.h"
 #include "tl/config/yaml_reader.h"
 #include "tl/control/controller_types.h"
+#include "tl/estimation/navigator.h"
 #include "tl/plant/plant.h"
+#include "tl/sensors/sensor_suite.h"
 #include "tl/ship/deck_motion.h"
 
 namespace tl {
@@ -30,6 +33,18 @@ struct InitialParams {
   double r_fb = 0.0;
 };
 
+// What the controller sees (issue 4). truth: the true state (sim/truth_adapter.h);
+// measured: the sensors' samples through the navigator (estimation/navigator.h).
+enum class SensingMode { kTruth, kMeasured };
+
+struct SensingConfig {
+  SensingMode mode = SensingMode::kTruth;
+  bool ideal = false;          // every sensor exact: no noise, bias, quantization, delay, dropout
+  double noise_scale = 1.0;    // multiplies every sensor's sigma, bias and bias walk
+  SensorSuiteParams sensors;   // effective, in ticks of sim.dt_s
+  NavigatorParams navigator;   // its filters' noise figures follow the sensors unless set
+};
+
 struct Scenario {
   std::string name;         // built-in name or file stem
   std::string source;       // file path or "builtin:<name>"
@@ -39,6 +54,8 @@ struct Scenario {
   PlantParams plant;
   DeckMotionParams ship;
   ControllerParams controller;
+  std::uint64_t seed = 1;   // the run's seed: every random draw derives from it
+  SensingConfig sensing;
   double dt_llc_s = 0.01, dt_hlc_s = 0.01;
   std::string open_loop_csv;          // non-empty: open-loop run from this file
   std::vector<InputSample> open_loop; // its rows

@@ -133,6 +133,21 @@ void YamlSection::Vector3(const char* key, Vec3* out, Range range) {
   for (int i = 0; i < 3; ++i) (*out)[i] = ToNumber(n[i], n[i], KeyPath(key), range);
 }
 
+void YamlSection::Numbers(const char* key, double* out, int n, Range range) {
+  known_.insert(key);
+  if (!Has(key)) return;
+  const YAML::Node v = node_[key];
+  if (v.IsScalar()) {
+    const double x = ToNumber(v, KeyNode(key), KeyPath(key), range);
+    for (int i = 0; i < n; ++i) out[i] = x;
+    return;
+  }
+  if (!v.IsSequence() || static_cast<int>(v.size()) != n) {
+    FailAtKey(key, "expected a number or a list of " + std::to_string(n) + " numbers, got " + Describe(v));
+  }
+  for (int i = 0; i < n; ++i) out[i] = ToNumber(v[i], v[i], KeyPath(key), range);
+}
+
 YamlSection YamlSection::Child(const char* key) {
   known_.insert(key);
   return YamlSection(Has(key) ? node_[key] : YAML::Node(), KeyPath(key), file_);

@@ -42,6 +42,8 @@ class YamlSection {
   void String(const char* key, std::string* out);
   void Choice(const char* key, std::string* out, std::initializer_list<const char*> options);
   void Vector3(const char* key, Vec3* out, Range range = Range::Any());
+  // n numbers into out[0..n): a list of n, or one number for all n.
+  void Numbers(const char* key, double* out, int n, Range range = Range::Any());
   YamlSection Child(const char* key);
   // A list under key (empty node when absent); the caller reads its items.
   YAML::Node List(const char* key);

@@ -100,6 +100,7 @@ void SensorChannelState<N>::Seed(std::uint64_t run_seed, std::uint64_t channel_i
   held_valid = false;
   last_tick = -1;
   samples_taken = 0;
+  samples_dropped = 0;
 }
 
 namespace {
@@ -158,6 +159,7 @@ SensorStatus Step(const SensorChannelParams<N>& p, SensorChannelState<N>* s, lon
     ++s->samples_taken;
 
     const bool dropped = !finite || InScriptedWindow(p, tick) || u < p.dropout_prob;
+    s->samples_dropped += dropped;
     if (s->count < SensorChannelState<N>::kCapacity) {
       PendingSample<N>& e = s->pending[(s->head + s->count) % SensorChannelState<N>::kCapacity];
       e.value = y;

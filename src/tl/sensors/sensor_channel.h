@@ -26,6 +26,8 @@
 
 #include <Eigen/Core>
 
+#include "tl/common/measurements.h"
+
 namespace tl {
 
 inline constexpr int kSensorMaxLatencyTicks = 64;   // bound on latency_ticks (delay line size)
@@ -90,20 +92,14 @@ struct SensorChannelState {
   bool held_valid = false;        // false before the first release and after a dropout
   long long last_tick = -1;       // last tick passed to Step (ticks must increase)
   long long samples_taken = 0;
+  long long samples_dropped = 0;  // of those, lost (scripted window, random draw, non-finite)
 
   void Seed(std::uint64_t run_seed, std::uint64_t channel_id);
 };
 
-// What the channel reports on one tick. fresh: a new good sample was released this tick;
-// valid: value is usable (false before the first sample and from a dropout until the next
-// good sample); value: the held sample (u); measured_tick: tick it was measured (-1: none).
+// What the channel reports on one tick (tl/common/measurements.h).
 template <int N>
-struct SensorOutput {
-  Eigen::Matrix<double, N, 1> value = Eigen::Matrix<double, N, 1>::Zero();
-  long long measured_tick = -1;
-  bool fresh = false;
-  bool valid = false;
-};
+using SensorOutput = Sample<N>;
 
 enum class SensorStatus {
   kOk,

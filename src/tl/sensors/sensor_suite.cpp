@@ -64,6 +64,34 @@ void SensorSuiteState::Seed(std::uint64_t run_seed) {
   ship_heading.Seed(run_seed, kChanShipHeading);
 }
 
+SensorStatus StepSensorSuite(const SensorSuiteParams& p, SensorSuiteState* s, long long tick,
+                             const SensorTruth& t, SensorFrame* f) {
+  using V1 = Eigen::Matrix<double, 1, 1>;
+  using V2 = Eigen::Matrix<double, 2, 1>;
+  SensorStatus first = SensorStatus::kOk;
+  const auto keep = [&first](SensorStatus st) {
+    if (first == SensorStatus::kOk) first = st;
+  };
+  keep(Step(p.gnss_position, &s->gnss_position, tick, t.p_NH_N, &f->gnss_position));
+  keep(Step(p.gnss_velocity, &s->gnss_velocity, tick, t.v_NH_N, &f->gnss_velocity));
+  keep(Step(p.ahrs_euler, &s->ahrs_euler, tick, t.euler_rad, &f->ahrs_euler));
+  keep(Step(p.body_rates, &s->body_rates, tick, t.w_NH_H, &f->body_rates));
+  keep(Step(p.cable_length, &s->cable_length, tick, V1(t.cable_length_m), &f->cable_length));
+  keep(Step(p.cable_angles_heli, &s->cable_angles_heli, tick, V2(t.alpha_rad, t.beta_rad),
+            &f->cable_angles_heli));
+  keep(Step(p.cable_angles_deck, &s->cable_angles_deck, tick, V2(t.alpha_s_rad, t.beta_s_rad),
+            &f->cable_angles_deck));
+  keep(Step(p.ship_heading, &s->ship_heading, tick, V1(t.psi_s_rad), &f->ship_heading));
+  return first;
+}
+
+long long SamplesDropped(const SensorSuiteState& s) {
+  return s.gnss_position.samples_dropped + s.gnss_velocity.samples_dropped +
+         s.ahrs_euler.samples_dropped + s.body_rates.samples_dropped +
+         s.cable_length.samples_dropped + s.cable_angles_heli.samples_dropped +
+         s.cable_angles_deck.samples_dropped + s.ship_heading.samples_dropped;
+}
+
 SensorSuiteParams DefaultSensorSuiteParams(double tick_s) {
   if (!(std::isfinite(tick_s) && tick_s > 0.0)) {
     throw std::invalid_argument("DefaultSensorSuiteParams: tick_s must be finite and > 0");

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "tl/common/measurements.h"
 #include "tl/sensors/sensor_channel.h"
 
 namespace tl {
@@ -43,6 +44,23 @@ struct SensorSuiteState {
   SensorChannelState<1> ship_heading;
   void Seed(std::uint64_t run_seed);  // each channel seeded with its SensorChannelId
 };
+
+// The true values the suite samples on one tick, in the units of SensorFrame.
+struct SensorTruth {
+  Eigen::Vector3d p_NH_N, v_NH_N, euler_rad, w_NH_H;
+  double cable_length_m;
+  double alpha_rad, beta_rad;      // helicopter end, body axes
+  double alpha_s_rad, beta_s_rad;  // deck end, deck axes
+  double psi_s_rad;
+};
+
+// Steps every channel to tick with its true value, writing each one's output to *frame.
+// Returns the first status other than kOk (the rest are still stepped), else kOk.
+SensorStatus StepSensorSuite(const SensorSuiteParams& params, SensorSuiteState* state,
+                             long long tick, const SensorTruth& truth, SensorFrame* frame);
+
+// Samples lost by all channels since Seed.
+long long SamplesDropped(const SensorSuiteState& state);
 
 // Defaults for a simulator tick of tick_s (s). Rates and latencies are given in seconds
 // and rounded to the nearest whole tick (every_ticks >= 1); throws std::invalid_argument

@@ -2,7 +2,9 @@
 // HLC solve statistics, saturation and clamp counts.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 
 #include "tl/common/types.h"
@@ -23,6 +25,33 @@ struct TrackingErrors {
 TrackingErrors ComputeTrackingErrors(const Vec3& p_NH_N, const Vec3& euler_rad,
                                      const DeckState& deck, double z_ref_m);
 
+// Root mean square and largest absolute value of an error signal.
+struct RmsMax {
+  long long n = 0;
+  double sum_sq = 0.0, max_abs = 0.0;
+  void Add(double e) {
+    ++n;
+    sum_sq += e * e;
+    max_abs = std::max(max_abs, std::abs(e));
+  }
+  double rms() const { return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
+};
+
+// Errors of what the navigator hands the controller, against the truth, per tick once it
+// is ready (sensing.mode measured): the deck filter's output, the helicopter estimate, and
+// the raw E14/E15 deck pose at the tick each was measured. Counts are of events in the window.
+struct EstimationMetrics {
+  RmsMax deck_pos_m, deck_vel_mps, deck_acc_mps2;            // norms of the N-frame errors
+  std::array<RmsMax, 2> deck_att_rad, deck_rate_radps, deck_acc_radps2;  // roll, pitch
+  RmsMax deck_yaw_rad;
+  RmsMax heli_pos_m, heli_vel_mps, heli_rate_radps;          // norms
+  std::array<RmsMax, 3> heli_att_rad;                         // phi, theta, psi
+  RmsMax meas_pos_m;                                          // raw E14 (norm)
+  std::array<RmsMax, 2> meas_att_rad;                         // raw E15 roll, pitch
+  long long dropouts = 0, degenerate = 0, inconsistent = 0, rejected = 0;
+  long long not_ready_ticks = 0, deck_unhealthy_ticks = 0, heli_unhealthy_ticks = 0;
+};
+
 struct WindowMetrics {
   long long samples = 0;
   double max_abs_x_rel_m = 0.0, max_abs_y_rel_m = 0.0, max_abs_z_err_m = 0.0;
@@ -33,6 +62,7 @@ struct WindowMetrics {
   int hlc_max_iterations = 0;
   std::array<long long, 6> saturations{};
   long long negative_tension_clamps = 0;
+  EstimationMetrics est;
 
   WindowMetrics() {
     input_min.fill(std::numeric_limits<double>::infinity());

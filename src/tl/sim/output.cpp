@@ -14,7 +14,10 @@ namespace tl {
 namespace {
 constexpr const char* kHeader =
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,r_fb,a,b,dcol,dped,F,x_d,y_d,z_d,"
-    "x_s,y_s,z_s,phi_s,theta_s,psi_s,hlc_residual\n";
+    "x_s,y_s,z_s,phi_s,theta_s,psi_s,hlc_residual,"
+    "x_s_est,y_s_est,z_s_est,phi_s_est,theta_s_est,alpha,beta,alpha_s,beta_s,cable_length,"
+    "psi_s_est,x_est,y_est,z_est,phi_est,theta_est,psi_est\n";
+constexpr int kColumns = 46;
 
 constexpr int kDigits = 10;
 constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10,
@@ -132,8 +135,8 @@ CsvTrajectoryWriter::~CsvTrajectoryWriter() {
 }
 
 void CsvTrajectoryWriter::Add(const LogRow& r) {
-  // A row is at most 29 values of 32 chars: flush first when it might not fit.
-  if (buf_.data() + buf_.size() - end_ < 29 * 32) Flush();
+  // A row is at most kColumns values of 32 chars: flush first when it might not fit.
+  if (buf_.data() + buf_.size() - end_ < kColumns * 32) Flush();
   const auto put = [this](double v) {
     end_ = FormatDecimal(v, end_);
     *end_++ = ',';
@@ -145,6 +148,13 @@ void CsvTrajectoryWriter::Add(const LogRow& r) {
   for (int i = 0; i < 3; ++i) put(r.deck.p_NS_N[i]);
   for (int i = 0; i < 3; ++i) put(r.deck.euler_rad[i]);
   put(r.hlc_residual_Nm);
+  for (int i = 0; i < 3; ++i) put(r.deck_est.p_NS_N[i]);
+  put(r.deck_est.euler_rad[0]);
+  put(r.deck_est.euler_rad[1]);
+  for (double v : {r.alpha_rad, r.beta_rad, r.alpha_s_rad, r.beta_s_rad, r.cable_length_m}) put(v);
+  put(r.deck_est.euler_rad[2]);
+  for (int i = 0; i < 3; ++i) put(r.p_est_N[i]);
+  for (int i = 0; i < 3; ++i) put(r.euler_est_rad[i]);
   end_[-1] = '\n';
 }
 

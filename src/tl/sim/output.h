@@ -20,6 +20,11 @@ struct LogRow {
   Vec3 p_d_N;          // x_d, y_d, z_d
   DeckState deck;
   double hlc_residual_Nm;
+  // What the controller saw: the deck state and the helicopter estimate (the truth in
+  // sensing mode truth), and the raw cable measurements (exact values in mode truth).
+  DeckState deck_est;
+  Vec3 p_est_N, euler_est_rad;
+  double alpha_rad, beta_rad, alpha_s_rad, beta_s_rad, cable_length_m;
 };
 
 // Receives the logged rows of a run.

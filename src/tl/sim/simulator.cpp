@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
@@ -11,6 +12,9 @@
 
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
+#include "tl/estimation/navigator.h"
+#include "tl/estimation/tether_geometry.h"
+#include "tl/sensors/sensor_suite.h"
 #include "tl/sim/truth_adapter.h"
 
 namespace tl {
@@ -29,10 +33,83 @@ std::string At(const char* what, double t) {
 
 }  // namespace
 
+namespace {
+
+// The sensors and the navigator of a measured run, and what they need between ticks.
+struct Sensing {
+  SensorSuiteState sensors;
+  SensorFrame frame;
+  Navigator nav;
+  NavigatorCounters prev_counters;  // for the events of each tick
+  long long prev_dropped = 0;
+  explicit Sensing(const Scenario& s) : nav(s.sensing.navigator) { sensors.Seed(s.seed); }
+};
+
+// The sensors' true values on one tick.
+SensorTruth TruthForSensors(const HelicopterEstimate& truth, const CableGeometry& cable,
+                            const Mat3& R_NH, const DeckState& deck) {
+  SensorTruth t;
+  t.p_NH_N = truth.p_NH_N;
+  t.v_NH_N = truth.v_NH_N;
+  t.euler_rad = truth.euler_rad;
+  t.w_NH_H = truth.w_NH_H;
+  t.cable_length_m = cable.length_m;
+  AnglesFromUnit(cable.l_B, &t.alpha_rad, &t.beta_rad);
+  DeckEndAngles(RotationFromEuler(deck.euler_rad), R_NH * cable.l_B, &t.alpha_s_rad, &t.beta_s_rad);
+  t.psi_s_rad = deck.euler_rad[2];
+  return t;
+}
+
+// Errors and events of the navigator's output on one tick (truth: the plant and deck).
+void RecordEstimation(const Scenario& s, const Sensing& sn, const HelicopterEstimate& truth,
+                      const DeckState& deck, EstimationMetrics* m) {
+  const NavigatorOutput& o = sn.nav.output();
+  const NavigatorCounters& c = sn.nav.counters();
+  const NavigatorCounters& p = sn.prev_counters;
+  m->dropouts += SamplesDropped(sn.sensors) - sn.prev_dropped;
+  m->degenerate += c.tilt_degenerate - p.tilt_degenerate;
+  m->inconsistent += c.tilt_inconsistent - p.tilt_inconsistent;
+  m->rejected += c.deck_rejected - p.deck_rejected;
+  if (!o.ready) {
+    ++m->not_ready_ticks;
+    return;
+  }
+  m->deck_unhealthy_ticks += !o.deck_healthy;
+  m->heli_unhealthy_ticks += !o.heli_healthy;
+  // The deck filter against the true deck now.
+  m->deck_pos_m.Add((o.deck.p_NS_N - deck.p_NS_N).norm());
+  m->deck_vel_mps.Add((o.deck.v_NS_N - deck.v_NS_N).norm());
+  m->deck_acc_mps2.Add((o.deck.a_NS_N - deck.a_NS_N).norm());
+  for (int i = 0; i < 2; ++i) {
+    m->deck_att_rad[i].Add(WrapAngle(o.deck.euler_rad[i] - deck.euler_rad[i]));
+    m->deck_rate_radps[i].Add(o.deck.euler_rate_radps[i] - deck.euler_rate_radps[i]);
+    m->deck_acc_radps2[i].Add(o.deck.euler_acc_radps2[i] - deck.euler_acc_radps2[i]);
+  }
+  m->deck_yaw_rad.Add(WrapAngle(o.deck.euler_rad[2] - deck.euler_rad[2]));
+  // The helicopter estimate against the plant's state now.
+  m->heli_pos_m.Add((o.heli.p_NH_N - truth.p_NH_N).norm());
+  m->heli_vel_mps.Add((o.heli.v_NH_N - truth.v_NH_N).norm());
+  m->heli_rate_radps.Add((o.heli.w_NH_H - truth.w_NH_H).norm());
+  for (int i = 0; i < 3; ++i) m->heli_att_rad[i].Add(WrapAngle(o.heli.euler_rad[i] - truth.euler_rad[i]));
+  // The raw E14/E15 pose against the deck at the tick it was measured.
+  if (o.deck_pos_fresh) {
+    const Vec3 p_true = DeckAnchorAt(s.ship, static_cast<double>(o.deck_pos_meas_tick) * s.sim.dt_s);
+    m->meas_pos_m.Add((o.deck_pos_meas_N - p_true).norm());
+  }
+  if (o.deck_tilt_fresh) {
+    const DeckState d = DeckAt(s.ship, static_cast<double>(o.deck_tilt_meas_tick) * s.sim.dt_s);
+    m->meas_att_rad[0].Add(WrapAngle(o.deck_roll_meas_rad - d.euler_rad[0]));
+    m->meas_att_rad[1].Add(WrapAngle(o.deck_pitch_meas_rad - d.euler_rad[1]));
+  }
+}
+
+}  // namespace
+
 RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   const auto t0 = std::chrono::steady_clock::now();
   RunResult res;
   const bool open_loop = !s.open_loop.empty();
+  const bool measured = !open_loop && s.sensing.mode == SensingMode::kMeasured;
   const double dt = s.sim.dt_s;
   const HelicopterParams& heli = s.plant.heli;
   const double max_att_err_rad = s.sim.max_att_err_deg * kDegToRad;
@@ -41,11 +118,25 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   LowLevelController llc(s.controller);
   HigherLevelController hlc(s.controller);
   StateVec x = InitialState(s);
-  hlc.Reset(TrueEstimate(x, RotationFromEuler(Euler(x))), DeckAt(s.ship, 0.0));
   Inputs u;
   HlcOutput held;
   held.tension_N = s.controller.hlc.tension_pref_N;
   size_t csv_cursor = 0;
+  // Sensing (measured runs): until the navigator is ready the autopilot holds its level-hover
+  // trim, computed from its own model alone (at rest, cable straight down, preferred tension).
+  std::unique_ptr<Sensing> sensing;
+  Inputs trim;
+  bool engaged = !measured;  // the controller runs on what it sees
+  Vec3 a_cmd_N = Vec3::Zero();  // the LLC's last commanded acceleration
+  if (measured) {
+    sensing = std::make_unique<Sensing>(s);
+    llc.Update(HelicopterEstimate{}, PositionReference{}, 0.0, held.tension_N, Vec3::UnitZ());
+    const Vec3& abc = llc.output().abc;
+    trim = {abc[0], abc[1], abc[2], 0.0, held.tension_N};
+    u = trim;
+  } else {
+    hlc.Reset(TrueEstimate(x, RotationFromEuler(Euler(x))), DeckAt(s.ship, 0.0));
+  }
 
   long long k = 0;
   for (;; ++k) {
@@ -70,26 +161,50 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
       res.ok = false; res.reason = At("attitude error from the deck beyond sim.max_att_err_deg (control lost)", t); break;
     }
 
-    // Measurement (truth adapter) and the control updates due at this tick.
+    // What the autopilot sees: the truth, or the sensors through the navigator.
     const Mat3 R_NH = RotationFromEuler(Euler(x));
     const CableGeometry cable = ComputeCable(heli, PosN(x), R_NH, deck.p_NS_N);
-    const HelicopterEstimate est = TrueEstimate(x, R_NH);
-    const CableMeasurement meas = TrueCable(cable);
+    const HelicopterEstimate truth = TrueEstimate(x, R_NH);
+    HelicopterEstimate est = truth;
+    DeckState deck_seen = deck;
+    CableMeasurement meas = TrueCable(cable);
+    bool engage_now = false;
+    if (measured) {
+      StepSensorSuite(s.sensing.sensors, &sensing->sensors, k, TruthForSensors(truth, cable, R_NH, deck),
+                      &sensing->frame);
+      const bool ready = sensing->nav.Step(k, sensing->frame, a_cmd_N, x[idx::kRfb]);
+      const NavigatorOutput& o = sensing->nav.output();
+      est = o.heli;
+      deck_seen = o.deck;
+      meas = o.cable;
+      if (ready && !engaged) {
+        engaged = engage_now = true;
+        hlc.Reset(est, deck_seen);
+      }
+    }
     const Vec3 l_meas_B = UnitFromAngles(meas.alpha_rad, meas.beta_rad);
+    const double z_ref_seen = deck_seen.p_NS_N[2] - s.controller.h_d_m;
     const bool settled = t >= s.settle_s - 1e-12;
     // Applies f to the whole-run metrics and, once settled, to the settled window's.
     const auto record = [&](auto&& f) {
       f(res.whole);
       if (settled) f(res.settled);
     };
+    if (measured) {
+      record([&](WindowMetrics& m) { RecordEstimation(s, *sensing, truth, deck, &m.est); });
+      sensing->prev_counters = sensing->nav.counters();
+      sensing->prev_dropped = SamplesDropped(sensing->sensors);
+    }
+
+    // The control updates due at this tick (the first ones as soon as the autopilot engages).
     bool new_command = false;
     if (open_loop) {
       const size_t before = csv_cursor;
       u = HoldInput(s.open_loop, t, &csv_cursor);
       new_command = k == 0 || csv_cursor != before;
-    } else {
-      if (k % s.hlc_every == 0) {
-        if (!hlc.Update(est, deck, meas)) {
+    } else if (engaged) {
+      if (k % s.hlc_every == 0 || engage_now) {
+        if (!hlc.Update(est, deck_seen, meas)) {
           res.ok = false; res.reason = At("HLC output not usable (invalid input)", t); break;
         }
         held = hlc.output();
@@ -105,16 +220,17 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
           m.saturations[4] += sat_F;
         });
       }
-      if (k % s.llc_every == 0) {
+      if (k % s.llc_every == 0 || engage_now) {
         PositionReference ref;
-        ref.p_N = Vec3(held.x_d_m, held.y_d_m, z_ref);
-        ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2]);
-        ref.a_N = Vec3(0.0, 0.0, deck.a_NS_N[2]);
+        ref.p_N = Vec3(held.x_d_m, held.y_d_m, z_ref_seen);
+        ref.v_N = Vec3(0.0, 0.0, deck_seen.v_NS_N[2]);
+        ref.a_N = Vec3(0.0, 0.0, deck_seen.a_NS_N[2]);
         if (!llc.Update(est, ref, held.dped, held.tension_N, l_meas_B)) {
           res.ok = false; res.reason = At("LLC output not usable (non-finite)", t); break;
         }
         const LlcOutput& lo = llc.output();
         u = {lo.abc[0], lo.abc[1], lo.abc[2], held.dped, held.tension_N};
+        a_cmd_N = lo.v_cmd_N;
         record([&](WindowMetrics& m) {
           for (int i = 0; i < 3; ++i) m.saturations[i] += lo.saturated[i];
         });
@@ -124,10 +240,28 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     // The plant clamps a negative tension command to zero; count each such command.
     if (new_command && u.tension_N < 0.0) record([](WindowMetrics& m) { ++m.negative_tension_clamps; });
 
-    // Log and metrics.
+    // Log and metrics (tracking always against the true deck).
     if (sink != nullptr && k % s.output_every == 0) {
-      const Vec3 p_d = open_loop ? Vec3(kNaN, kNaN, kNaN) : Vec3(held.x_d_m, held.y_d_m, z_ref);
-      sink->Add({t, x, u, p_d, deck, open_loop ? kNaN : held.residual_Nm});
+      const Vec3 p_d = open_loop ? Vec3(kNaN, kNaN, kNaN) : Vec3(held.x_d_m, held.y_d_m, z_ref_seen);
+      LogRow row{t, x, u, p_d, deck, open_loop ? kNaN : held.residual_Nm, deck_seen, est.p_NH_N,
+                 est.euler_rad, 0.0, 0.0, 0.0, 0.0, 0.0};
+      if (measured) {
+        const SensorFrame& f = sensing->frame;
+        const auto raw = [](const auto& smp, int i) { return smp.valid ? smp.value[i] : kNaN; };
+        row.alpha_rad = raw(f.cable_angles_heli, 0);
+        row.beta_rad = raw(f.cable_angles_heli, 1);
+        row.alpha_s_rad = raw(f.cable_angles_deck, 0);
+        row.beta_s_rad = raw(f.cable_angles_deck, 1);
+        row.cable_length_m = raw(f.cable_length, 0);
+      } else {
+        const SensorTruth tr = TruthForSensors(truth, cable, R_NH, deck);
+        row.alpha_rad = tr.alpha_rad;
+        row.beta_rad = tr.beta_rad;
+        row.alpha_s_rad = tr.alpha_s_rad;
+        row.beta_s_rad = tr.beta_s_rad;
+        row.cable_length_m = tr.cable_length_m;
+      }
+      sink->Add(row);
     }
     record([&](WindowMetrics& m) { m.AddTick(err, u); });
     if (k == s.steps) break;
@@ -138,6 +272,15 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   }
   res.steps = k;
   res.final_state = x;
+  if (sensing) {
+    const Navigator& nav = sensing->nav;
+    for (int c = 0; c < kNumDeckChannels; ++c) {
+      for (int i = 0; i < nav.params().deck.num_modes; ++i) {
+        res.deck_freq_hz[c][i] =
+            nav.deck().frequency_radps(static_cast<DeckChannel>(c), i) / (2.0 * std::numbers::pi);
+      }
+    }
+  }
   if (res.ok) res.reason = "completed";
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
@@ -167,6 +310,77 @@ nlohmann::json WindowJson(const WindowMetrics& m) {
   j["samples"] = m.samples;
   return j;
 }
+
+// The estimation block of a measured run's window (issue 4 keys first).
+nlohmann::json EstimationJson(const EstimationMetrics& e) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto rms = [](const RmsMax& r, double scale = 1.0) {
+    return r.n > 0 ? nlohmann::json(r.rms() * scale) : nlohmann::json(nullptr);
+  };
+  const auto max = [](const RmsMax& r, double scale = 1.0) {
+    return r.n > 0 ? nlohmann::json(r.max_abs * scale) : nlohmann::json(nullptr);
+  };
+  const auto pair = [&](const std::array<RmsMax, 2>& a, bool use_max) {
+    return nlohmann::json{{"phi", use_max ? max(a[0], kDeg) : rms(a[0], kDeg)},
+                          {"theta", use_max ? max(a[1], kDeg) : rms(a[1], kDeg)}};
+  };
+  nlohmann::json j;
+  j["deck_pos_rms_m"] = rms(e.deck_pos_m);
+  j["deck_att_rms_deg"] = pair(e.deck_att_rad, false);
+  j["deck_pos_max_m"] = max(e.deck_pos_m);
+  j["deck_att_max_deg"] = pair(e.deck_att_rad, true);
+  j["dropouts"] = e.dropouts;
+  j["degenerate"] = e.degenerate;
+  j["deck_vel_rms_mps"] = rms(e.deck_vel_mps);
+  j["deck_acc_rms_mps2"] = rms(e.deck_acc_mps2);
+  j["deck_att_rate_rms_degps"] = pair(e.deck_rate_radps, false);
+  j["deck_att_acc_rms_degps2"] = pair(e.deck_acc_radps2, false);
+  j["deck_yaw_rms_deg"] = rms(e.deck_yaw_rad, kDeg);
+  j["heli_pos_rms_m"] = rms(e.heli_pos_m);
+  j["heli_pos_max_m"] = max(e.heli_pos_m);
+  j["heli_vel_rms_mps"] = rms(e.heli_vel_mps);
+  j["heli_att_rms_deg"] = {{"phi", rms(e.heli_att_rad[0], kDeg)}, {"theta", rms(e.heli_att_rad[1], kDeg)},
+                           {"psi", rms(e.heli_att_rad[2], kDeg)}};
+  j["heli_rate_rms_degps"] = rms(e.heli_rate_radps, kDeg);
+  j["deck_meas_pos_max_m"] = max(e.meas_pos_m);
+  j["deck_meas_att_max_deg"] = pair(e.meas_att_rad, true);
+  j["deck_meas_att_rms_deg"] = pair(e.meas_att_rad, false);
+  j["deck_meas_samples"] = e.meas_att_rad[0].n;
+  j["inconsistent"] = e.inconsistent;
+  j["rejected"] = e.rejected;
+  j["not_ready_ticks"] = e.not_ready_ticks;
+  j["deck_unhealthy_ticks"] = e.deck_unhealthy_ticks;
+  j["heli_unhealthy_ticks"] = e.heli_unhealthy_ticks;
+  return j;
+}
+
+// The sensing block: mode, seed and each sensor's effective timing.
+nlohmann::json SensingJson(const Scenario& s, const RunResult& r) {
+  nlohmann::json j;
+  const SensingConfig& c = s.sensing;
+  j["mode"] = c.mode == SensingMode::kMeasured ? "measured" : "truth";
+  if (c.mode != SensingMode::kMeasured) return j;
+  j["ideal"] = c.ideal;
+  j["seed"] = s.seed;
+  j["noise_scale"] = c.noise_scale;
+  const auto timing = [&](const auto& ch) {
+    return nlohmann::json{{"rate_hz", ch.ideal ? 1.0 / s.sim.dt_s : 1.0 / ch.sample_dt_s()},
+                          {"latency_s", ch.ideal ? 0.0 : ch.latency_ticks * s.sim.dt_s}};
+  };
+  const SensorSuiteParams& p = c.sensors;
+  j["sensors"] = {{"gnss_position", timing(p.gnss_position)}, {"gnss_velocity", timing(p.gnss_velocity)},
+                  {"ahrs_euler", timing(p.ahrs_euler)}, {"body_rates", timing(p.body_rates)},
+                  {"cable_length", timing(p.cable_length)}, {"cable_angles_heli", timing(p.cable_angles_heli)},
+                  {"cable_angles_deck", timing(p.cable_angles_deck)}, {"ship_heading", timing(p.ship_heading)}};
+  nlohmann::json f;
+  for (int ch = 0; ch < kNumDeckChannels; ++ch) {
+    nlohmann::json modes = nlohmann::json::array();
+    for (int i = 0; i < c.navigator.deck.num_modes; ++i) modes.push_back(r.deck_freq_hz[ch][i]);
+    f[kDeckChannelNames[ch]] = modes;
+  }
+  j["deck_freq_hz"] = f;
+  return j;
+}
 }  // namespace
 
 std::string SummaryJson(const Scenario& s, const RunResult& r) {
@@ -186,7 +400,12 @@ std::string SummaryJson(const Scenario& s, const RunResult& r) {
   j["dt_llc_s"] = s.dt_llc_s;
   j["dt_hlc_s"] = s.dt_hlc_s;
   j["settle_s"] = s.settle_s;
+  j["sensing"] = SensingJson(s, r);
   j["whole_run"] = WindowJson(r.whole);
+  if (s.sensing.mode == SensingMode::kMeasured && s.open_loop.empty()) {
+    j["estimation"] = EstimationJson(r.settled.est);
+    j["whole_run"]["estimation"] = EstimationJson(r.whole.est);
+  }
   return j.dump(2) + "\n";
 }
 

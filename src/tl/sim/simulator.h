@@ -4,13 +4,20 @@
 // Inputs are held between updates (zero-order hold).
 #pragma once
 
+#include <array>
+#include <limits>
 #include <string>
 
 #include "tl/config/scenario.h"
+#include "tl/estimation/deck_estimator.h"
 #include "tl/sim/metrics.h"
 #include "tl/sim/output.h"
 
 namespace tl {
+
+// Names of the deck filter's channels in summary.json.
+inline constexpr std::array<const char*, kNumDeckChannels> kDeckChannelNames = {
+    "x", "y", "z", "roll", "pitch", "yaw"};
 
 struct RunResult {
   bool ok = true;                 // false: the run diverged (see reason)
@@ -21,6 +28,10 @@ struct RunResult {
   WindowMetrics settled;          // over t >= settle_s
   WindowMetrics whole;            // over the whole run
   StateVec final_state = StateVec::Zero();
+  // Measured runs: the deck filter's frequency estimates at the end (Hz), per channel
+  // (x, y, z, roll, pitch, yaw) and mode; NaN where the mode is not used.
+  std::array<std::array<double, kDeckMaxModes>, kNumDeckChannels> deck_freq_hz;
+  RunResult() { for (auto& c : deck_freq_hz) c.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
 
 // Runs s, sending logged rows to sink (may be null). Never throws for numerical trouble:

@@ -1,0 +1,142 @@
+#include "tl/estimation/navigator.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "tl/common/rotation.h"
+#include "tl/estimation/tether_geometry.h"
+
+namespace tl {
+
+void NavigatorParams::Validate() const {
+  const auto bad = [](const std::string& field, const std::string& what) {
+    throw std::invalid_argument("NavigatorParams." + field + ": " + what);
+  };
+  if (!(std::isfinite(tick_s) && tick_s > 0.0)) bad("tick_s", "must be finite and > 0");
+  if (!r_HC_H.allFinite()) bad("r_HC_H", "must be finite");
+  if (!(degenerate_tol >= 0.0 && degenerate_tol < 1.0)) bad("degenerate_tol", "must be in [0, 1)");
+  if (heli.tick_s != tick_s || deck.tick_s != tick_s) bad("tick_s", "heli.tick_s and deck.tick_s must equal it");
+  heli.Validate();
+  deck.Validate();
+}
+
+Navigator::Navigator(const NavigatorParams& params)
+    : params_((params.Validate(), params)), heli_(params.heli), deck_(params.deck) {}
+
+void Navigator::Reset() {
+  heli_.Reset();
+  deck_.Reset();
+  history_ = {};
+  out_ = NavigatorOutput{};
+  counters_ = NavigatorCounters{};
+  roll_prev_rad_ = pitch_prev_rad_ = 0.0;
+  heli_started_ = false;
+}
+
+const Navigator::Snapshot* Navigator::At(long long tick) const {
+  if (tick < 0) return nullptr;
+  const Snapshot& s = history_[static_cast<size_t>(tick % kHistory)];
+  return s.tick == tick ? &s : nullptr;
+}
+
+bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, double r_fb) {
+  // 1. The helicopter's own state: the raw samples (exact sensors) or the filter.
+  if (params_.heli_passthrough) {
+    heli_started_ = f.gnss_position.valid && f.gnss_velocity.valid && f.ahrs_euler.valid &&
+                    f.body_rates.valid;
+    out_.heli.p_NH_N = f.gnss_position.value;
+    out_.heli.v_NH_N = f.gnss_velocity.value;
+    out_.heli.euler_rad = f.ahrs_euler.value;
+    out_.heli.w_NH_H = f.body_rates.value;
+    out_.heli_healthy = heli_started_;
+  } else {
+    heli_.Step(tick, a_cmd_N, f.body_rates.value, f.body_rates.valid);
+    const bool same_fix = f.gnss_position.fresh && f.gnss_velocity.fresh &&
+                          f.gnss_position.measured_tick == f.gnss_velocity.measured_tick;
+    if (same_fix) {
+      heli_.FuseGnss(f.gnss_position.measured_tick, &f.gnss_position.value, &f.gnss_velocity.value);
+    } else {
+      if (f.gnss_position.fresh) heli_.FuseGnss(f.gnss_position.measured_tick, &f.gnss_position.value, nullptr);
+      if (f.gnss_velocity.fresh) heli_.FuseGnss(f.gnss_velocity.measured_tick, nullptr, &f.gnss_velocity.value);
+    }
+    if (f.ahrs_euler.fresh) heli_.FuseAhrs(f.ahrs_euler.measured_tick, f.ahrs_euler.value);
+    heli_started_ = heli_.Estimate(&out_.heli) != HeliEstimatorStatus::kNotStarted;
+    out_.heli_healthy = heli_started_ && heli_.healthy();
+  }
+  out_.heli.r_fb = r_fb;
+
+  // 2. Remember this tick's helicopter estimate and cable sample for late samples.
+  Snapshot& snap = history_[static_cast<size_t>(tick % kHistory)];
+  snap.tick = tick;
+  snap.heli_valid = heli_started_;
+  snap.p_NH_N = out_.heli.p_NH_N;
+  snap.R_NH = RotationFromEuler(out_.heli.euler_rad);
+  snap.cable_valid = f.cable_angles_heli.valid && f.cable_length.valid;
+  snap.alpha_rad = f.cable_angles_heli.value[0];
+  snap.beta_rad = f.cable_angles_heli.value[1];
+  snap.length_m = f.cable_length.value[0];
+  out_.cable = {snap.alpha_rad, snap.beta_rad, snap.length_m};
+
+  // 3. E14: the anchor by loop closure, at the tick the cable angles were measured.
+  out_.deck_pos_fresh = false;
+  if (f.cable_angles_heli.fresh && f.cable_length.valid) {
+    const Snapshot* s = At(f.cable_angles_heli.measured_tick);
+    if (s == nullptr) {
+      ++counters_.missing_history;
+    } else if (s->heli_valid) {
+      const Vec3 p = DeckPositionFromTether(s->p_NH_N, s->R_NH, params_.r_HC_H, snap.length_m,
+                                            f.cable_angles_heli.value[0], f.cable_angles_heli.value[1]);
+      for (int i = 0; i < 3; ++i) {
+        counters_.deck_rejected += deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]) ==
+                                   DeckUpdateStatus::kRejected;
+      }
+      out_.deck_pos_meas_N = p;
+      out_.deck_pos_meas_tick = s->tick;
+      out_.deck_pos_fresh = true;
+    }
+  }
+
+  // 4. E15: deck roll and pitch from both ends of the cable, with the ship's heading.
+  out_.deck_tilt_fresh = false;
+  if (f.cable_angles_deck.fresh && f.ship_heading.valid) {
+    const Snapshot* s = At(f.cable_angles_deck.measured_tick);
+    if (s == nullptr) {
+      ++counters_.missing_history;
+    } else if (s->heli_valid && s->cable_valid) {
+      const DeckTiltResult r = DeckTiltFromTether(
+          s->R_NH, s->alpha_rad, s->beta_rad, f.cable_angles_deck.value[0],
+          f.cable_angles_deck.value[1], f.ship_heading.value[0], roll_prev_rad_, pitch_prev_rad_,
+          params_.degenerate_tol);
+      if (r.status == DeckTiltStatus::kOk) {
+        ++counters_.tilt_solved;
+        roll_prev_rad_ = r.roll_rad;
+        pitch_prev_rad_ = r.pitch_rad;
+        counters_.deck_rejected += deck_.Update(kDeckRoll, s->tick, r.roll_rad) == DeckUpdateStatus::kRejected;
+        counters_.deck_rejected += deck_.Update(kDeckPitch, s->tick, r.pitch_rad) == DeckUpdateStatus::kRejected;
+        out_.deck_roll_meas_rad = r.roll_rad;
+        out_.deck_pitch_meas_rad = r.pitch_rad;
+        out_.deck_tilt_meas_tick = s->tick;
+        out_.deck_tilt_fresh = true;
+      } else if (r.status == DeckTiltStatus::kDegenerate) {
+        ++counters_.tilt_degenerate;
+      } else {
+        ++counters_.tilt_inconsistent;
+      }
+    }
+  }
+
+  // 5. The ship's heading feeds the yaw channel directly.
+  if (f.ship_heading.fresh) {
+    counters_.deck_rejected += deck_.Update(kDeckYaw, f.ship_heading.measured_tick, f.ship_heading.value[0]) ==
+                               DeckUpdateStatus::kRejected;
+  }
+
+  // 6. The deck state now, and whether the controller may use the whole output.
+  const bool deck_started = deck_.Predict(tick, &out_.deck);
+  out_.deck_healthy = deck_.health(tick).healthy;
+  out_.ready = heli_started_ && deck_started && snap.cable_valid;
+  return out_.ready;
+}
+
+}  // namespace tl

@@ -1,0 +1,99 @@
+// The autopilot's navigation: from one tick's sensor samples (SensorFrame) to what the
+// controller reads -- the helicopter estimate, the deck state and the cable measurement
+// (issue 4, MODEL.md section 6). It chains the helicopter filter (HeliEstimator), the
+// tether geometry (E14 position, E15 roll/pitch, tether_geometry.h) and the deck filter
+// (DeckEstimator). Late samples are solved with the helicopter estimate of the tick they
+// were measured at, kept in a ring buffer, so every latency is compensated.
+// No plant/ dependency: the navigator and the controller lift out together.
+#pragma once
+
+#include <array>
+#include <limits>
+
+#include "tl/common/measurements.h"
+#include "tl/control/controller_types.h"
+#include "tl/estimation/deck_estimator.h"
+#include "tl/estimation/heli_estimator.h"
+
+namespace tl {
+
+struct NavigatorParams {
+  double tick_s = 0.02;               // tick of the Step calls (s), > 0
+  Vec3 r_HC_H{0.0, 0.0, 0.5};         // cable attachment from the CoM, body axes (m)
+  // true: the helicopter estimate is the latest GNSS/AHRS/gyro sample itself, unfiltered
+  // (for exact sensors, sensing.ideal); false: HeliEstimator.
+  bool heli_passthrough = false;
+  // E15 samples with conditioning <= this are counted as degenerate and not fused
+  // [decision: 0.05, the cable within about 3 deg of a direction that hides an angle].
+  double degenerate_tol = 0.05;
+  HeliEstimatorParams heli;
+  DeckEstimatorParams deck;
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+// The controller's view on one tick, and the raw deck pose of E14/E15 for logging.
+struct NavigatorOutput {
+  HelicopterEstimate heli;
+  DeckState deck;
+  CableMeasurement cable;       // latest helicopter-end sample (held through dropouts)
+  bool ready = false;           // every estimate has started: the controller may use them
+  bool heli_healthy = false;    // HeliEstimator::healthy (true in passthrough once started)
+  bool deck_healthy = false;    // DeckEstimatorHealth::healthy
+  // Latest E14 position and E15 roll/pitch (NaN before the first), and their ticks.
+  Vec3 deck_pos_meas_N = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  double deck_roll_meas_rad = std::numeric_limits<double>::quiet_NaN();
+  double deck_pitch_meas_rad = std::numeric_limits<double>::quiet_NaN();
+  long long deck_pos_meas_tick = -1, deck_tilt_meas_tick = -1;
+  bool deck_pos_fresh = false, deck_tilt_fresh = false;  // new on this tick
+};
+
+// Counts since Reset.
+struct NavigatorCounters {
+  long long tilt_solved = 0;        // E15 samples solved and offered to the deck filter
+  long long tilt_degenerate = 0;    // E15 samples refused: conditioning <= degenerate_tol
+  long long tilt_inconsistent = 0;  // E15 samples with no real solution
+  long long deck_rejected = 0;      // deck samples the filter's gate rejected
+  long long missing_history = 0;    // late samples whose tick's helicopter estimate was gone
+};
+
+class Navigator {
+ public:
+  explicit Navigator(const NavigatorParams& params);  // validates; throws
+  void Reset();
+
+  // One tick, ticks increasing by one from 0. a_cmd_N: the acceleration the LLC commanded
+  // for the interval that ends at this tick (m/s^2, N); r_fb: the flight computer's own
+  // yaw-damper state, passed through. Returns false when the output is not ready yet.
+  // No allocation, no throw.
+  bool Step(long long tick, const SensorFrame& frame, const Vec3& a_cmd_N, double r_fb);
+
+  const NavigatorOutput& output() const { return out_; }
+  const NavigatorCounters& counters() const { return counters_; }
+  const NavigatorParams& params() const { return params_; }
+  const DeckEstimator& deck() const { return deck_; }
+  const HeliEstimator& heli() const { return heli_; }
+
+ private:
+  // What was known at one tick, for samples measured then that arrive later.
+  struct Snapshot {
+    long long tick = -1;
+    bool heli_valid = false;
+    Vec3 p_NH_N = Vec3::Zero();
+    Mat3 R_NH = Mat3::Identity();
+    bool cable_valid = false;
+    double alpha_rad = 0.0, beta_rad = 0.0, length_m = 0.0;
+  };
+  static constexpr int kHistory = kHeliHistoryTicks;
+  const Snapshot* At(long long tick) const;  // null when tick is not in the buffer
+
+  NavigatorParams params_;
+  HeliEstimator heli_;
+  DeckEstimator deck_;
+  std::array<Snapshot, kHistory> history_{};
+  NavigatorOutput out_;
+  NavigatorCounters counters_;
+  double roll_prev_rad_ = 0.0, pitch_prev_rad_ = 0.0;  // last solved E15, for its root choice
+  bool heli_started_ = false;
+};
+
+}  // namespace tl
