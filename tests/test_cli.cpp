@@ -295,6 +295,45 @@ TEST_F(Cli, RunBuiltinWritesTrajectoryAndSummary) {
   }
 }
 
+// Issue 4: a measured run adds the estimated deck pose, the raw cable measurements and the
+// estimation block to the contract.
+TEST_F(Cli, RunPaperMeasuredWritesTheEstimationColumnsAndKeys) {
+  const fs::path out = dir_.path() / "res";
+  const CliResult r = Run({"run", "paper-measured", "--out", out.string()});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::vector<std::string> header;
+  const auto rows = CheckTrajectory(out / "trajectory.csv", &header);
+  ASSERT_GT(rows.size(), 100u);
+  for (const char* c : {"x_s_est", "y_s_est", "z_s_est", "phi_s_est", "theta_s_est", "alpha", "beta",
+                        "alpha_s", "beta_s", "cable_length"}) {
+    const size_t i = Col(header, c);
+    // Raw samples may be missing only before the first one arrives (t < 0.1 s).
+    for (const auto& row : rows) {
+      if (row[0] >= 0.1) ASSERT_TRUE(std::isfinite(row[i])) << c << " at t = " << row[0];
+    }
+  }
+  // The estimate follows the deck: within 1 deg of the true roll after 4 s.
+  const size_t phi = Col(header, "phi_s"), phi_est = Col(header, "phi_s_est");
+  for (const auto& row : rows) {
+    if (row[0] >= 4.0) ASSERT_NEAR(row[phi_est], row[phi], 1.0 * 3.14159265358979323846 / 180.0) << row[0];
+  }
+  const json j = CheckSummary(out / "summary.json");
+  EXPECT_EQ(j.value("status", ""), "ok");
+  ASSERT_TRUE(j.contains("estimation") && j["estimation"].is_object());
+  const json& e = j["estimation"];
+  for (const char* k : {"deck_pos_rms_m", "deck_pos_max_m", "dropouts", "degenerate"}) {
+    EXPECT_TRUE(e.contains(k) && e[k].is_number()) << "estimation." << k;
+  }
+  for (const char* k : {"deck_att_rms_deg", "deck_att_max_deg"}) {
+    for (const char* a : {"phi", "theta"}) {
+      EXPECT_TRUE(e.contains(k) && e[k].contains(a) && e[k][a].is_number()) << "estimation." << k << "." << a;
+    }
+  }
+  EXPECT_TRUE(e["dropouts"].is_number_integer());
+  EXPECT_TRUE(e["degenerate"].is_number_integer());
+  EXPECT_EQ(j["sensing"].value("mode", ""), "measured");
+}
+
 TEST_F(Cli, RunWithoutScenarioIsPaperInOutPaper) {
   const CliResult r = Run({"run"});
   ASSERT_EQ(r.rc, 0) << r.err;

@@ -574,3 +574,87 @@ TEST(Overrides, AreValidatedLikeTheFile) {
   const std::string not_section = error({"sim.duration_s.x=1"});
   EXPECT_TRUE(Contains(not_section, "--set") && Contains(not_section, "sim.duration_s")) << not_section;
 }
+
+// ---------------------------------------------------------------- sensing (issue 4)
+
+TEST(SensingKeys, DefaultsAreTruthModeAndTheHardwareClass) {
+  const tl::Scenario s = tl::LoadScenarioText("sim:\n  dt_s: 0.01\n", kFile, "", "t");
+  EXPECT_EQ(s.sensing.mode, tl::SensingMode::kTruth);
+  EXPECT_FALSE(s.sensing.ideal);
+  EXPECT_EQ(s.seed, 1u);
+  // GNSS at 10 Hz with 80 ms latency: every 10 ticks, 8 ticks late.
+  EXPECT_EQ(s.sensing.sensors.gnss_position.every_ticks, 10);
+  EXPECT_EQ(s.sensing.sensors.gnss_position.latency_ticks, 8);
+  EXPECT_DOUBLE_EQ(s.sensing.sensors.gnss_position.sigma[2], 0.02);
+  // The navigator's noise follows the sensors'.
+  EXPECT_DOUBLE_EQ(s.sensing.navigator.heli.gnss_pos_sigma_m[2], 0.02);
+}
+
+TEST(SensingKeys, PerSensorKeysInTheSensorsUnitsLandInSI) {
+  const tl::Scenario s = tl::LoadScenarioText(
+      "seed: 42\n"
+      "sim:\n  dt_s: 0.01\n"
+      "sensing:\n  mode: measured\n  noise_scale: 2\n"
+      "  cable_angles_deck:\n    rate_hz: 25\n    latency_s: 0.05\n    sigma_deg: 0.1\n"
+      "    bias_deg: [0.01, -0.02]\n    quantum_deg: 0.02\n    dropout_prob: 0.01\n"
+      "    dropout_windows_s: [[10, 12], [15, 15.5]]\n"
+      "  gnss_position:\n    sigma_m: [0.01, 0.02, 0.03]\n    ideal: true\n"
+      "estimation:\n  degenerate_tol: 0.1\n  deck:\n    num_modes: 2\n    initial_freq_hz: [0.4, 0.9]\n",
+      kFile, "", "t");
+  EXPECT_EQ(s.seed, 42u);
+  EXPECT_EQ(s.sensing.mode, tl::SensingMode::kMeasured);
+  const auto& d = s.sensing.sensors.cable_angles_deck;
+  constexpr double kDegRad = 3.14159265358979323846 / 180.0;
+  EXPECT_EQ(d.every_ticks, 4);
+  EXPECT_EQ(d.latency_ticks, 5);
+  EXPECT_NEAR(d.sigma[0], 2 * 0.1 * kDegRad, 1e-15);  // noise_scale 2
+  EXPECT_NEAR(d.bias[1], 2 * -0.02 * kDegRad, 1e-15);
+  EXPECT_NEAR(d.quantum[0], 0.02 * kDegRad, 1e-15);    // quantization is not scaled
+  EXPECT_DOUBLE_EQ(d.dropout_prob, 0.01);
+  ASSERT_EQ(d.num_dropout_windows, 2);
+  EXPECT_EQ(d.dropout_windows[0].start_tick, 1000);
+  EXPECT_EQ(d.dropout_windows[0].end_tick, 1200);
+  EXPECT_EQ(d.dropout_windows[1].end_tick, 1550);
+  EXPECT_TRUE(s.sensing.sensors.gnss_position.ideal);
+  EXPECT_DOUBLE_EQ(s.sensing.sensors.gnss_position.sigma[2], 0.06);
+  EXPECT_DOUBLE_EQ(s.sensing.navigator.degenerate_tol, 0.1);
+  EXPECT_EQ(s.sensing.navigator.deck.num_modes, 2);
+  EXPECT_NEAR(s.sensing.navigator.deck.initial_freq_radps[1], 2 * 3.14159265358979323846 * 0.9, 1e-12);
+}
+
+TEST(SensingKeys, IdealMakesEverySensorExact) {
+  const tl::Scenario s = tl::LoadScenario("paper", {"sensing.mode=measured", "sensing.ideal=true"});
+  EXPECT_TRUE(s.sensing.sensors.ahrs_euler.ideal);
+  EXPECT_TRUE(s.sensing.sensors.ship_heading.ideal);
+  EXPECT_TRUE(s.sensing.navigator.heli_passthrough);
+}
+
+TEST(BadScenario, SensingKeys) {
+  ExpectBad("sensing:\n  mode: estimated\n", 2, "sensing.mode", "not one of: truth, measured");
+  ExpectBad("sensing:\n  gnss:\n    sigma_m: 1\n", 2, "sensing.gnss", "unknown key");
+  ExpectBad("sensing:\n  gnss_position:\n    sigma_deg: 1\n", 3, "sensing.gnss_position.sigma_deg",
+            "unknown key");
+  ExpectBad("sensing:\n  gnss_position:\n    sigma_m: [1, 2]\n", 3, "sensing.gnss_position.sigma_m",
+            "a list of 3");
+  ExpectBad("sensing:\n  ahrs_euler:\n    sigma_deg: -1\n", 3, "sensing.ahrs_euler.sigma_deg", "out of range");
+  ExpectBad("sensing:\n  ideal: yes please\n", 2, "sensing.ideal", "expected true or false");
+  ExpectBad("sim:\n  dt_s: 0.02\nsensing:\n  ship_heading:\n    rate_hz: 30\n", 5,
+            "sensing.ship_heading.rate_hz", "not a whole multiple");
+  ExpectBad("sim:\n  dt_s: 0.02\nsensing:\n  cable_length:\n    latency_s: 0.03\n", 5,
+            "sensing.cable_length.latency_s", "not a whole multiple");
+  ExpectBad("sim:\n  dt_s: 0.01\nsensing:\n  cable_length:\n    latency_s: 2\n", 5,
+            "sensing.cable_length.latency_s", "more than 64");
+  ExpectBad("sensing:\n  cable_angles_deck:\n    dropout_windows_s: [[12, 10]]\n", 3,
+            "sensing.cable_angles_deck.dropout_windows_s[0]", "after start_s");
+  ExpectBad("sensing:\n  cable_angles_deck:\n    dropout_windows_s: [10, 12]\n", 3,
+            "sensing.cable_angles_deck.dropout_windows_s[0]", "[start_s, end_s]");
+  ExpectBad("sensing:\n  body_rates:\n    dropout_prob: 1.5\n", 3, "sensing.body_rates.dropout_prob",
+            "out of range");
+  ExpectBad("seed: -1\n", 1, "seed", "out of range");
+  ExpectBad("seed: 1.5\n", 1, "seed", "whole number");
+  ExpectBad("estimation:\n  deck:\n    num_modes: 2\n    initial_freq_hz: [0.5]\n", 4,
+            "estimation.deck.initial_freq_hz", "num_modes = 2");
+  ExpectBad("estimation:\n  deck:\n    num_modes: 4\n", 3, "estimation.deck.num_modes", "out of range");
+  ExpectBad("estimation:\n  heli:\n    tau_s: 1\n", 3, "estimation.heli.tau_s", "unknown key");
+  ExpectBad("estimation:\n  deck:\n    min_freq_hz: 0.5\n    max_freq_hz: 0.1\n", 0, "estimation", "freq");
+}

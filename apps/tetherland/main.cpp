@@ -53,6 +53,12 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
     std::printf("  tension %.1f..%.1f N; HLC solves %lld, unmet %lld, max residual %.3g N m\n",
                 m.input_min[4], m.input_max[4], m.hlc_solves, m.hlc_failures, m.hlc_max_residual_Nm);
   }
+  if (s.sensing.mode == tl::SensingMode::kMeasured && m.est.deck_att_rad[0].n > 0) {
+    std::printf("  deck estimate: roll/pitch RMS %.3f/%.3f deg, position RMS %.4f m; dropouts %lld, "
+                "degenerate %lld\n",
+                m.est.deck_att_rad[0].rms() * kDeg, m.est.deck_att_rad[1].rms() * kDeg,
+                m.est.deck_pos_m.rms(), m.est.dropouts, m.est.degenerate);
+  }
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());
 }
 

@@ -163,6 +163,7 @@ void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
   d.Number("gate_sigma", &n.deck.gate_sigma, Range::Positive());
   d.Number("max_coast_s", &n.deck.max_coast_s, Range::Positive());
   d.Integer("warmup_samples", &n.deck.warmup_samples, 1, 1000000);
+  d.Boolean("position_from_tether", &n.position_from_tether);
   d.Finish();
   // Ranges between fields (frequencies within their bounds, ...) as the filters check them.
   try {

@@ -16,6 +16,7 @@ void NavigatorParams::Validate() const {
   if (!(std::isfinite(tick_s) && tick_s > 0.0)) bad("tick_s", "must be finite and > 0");
   if (!r_HC_H.allFinite()) bad("r_HC_H", "must be finite");
   if (!(degenerate_tol >= 0.0 && degenerate_tol < 1.0)) bad("degenerate_tol", "must be in [0, 1)");
+  if (!(tether_offset_max_age_s > 0.0)) bad("tether_offset_max_age_s", "must be > 0");
   if (heli.tick_s != tick_s || deck.tick_s != tick_s) bad("tick_s", "heli.tick_s and deck.tick_s must equal it");
   heli.Validate();
   deck.Validate();
@@ -31,6 +32,8 @@ void Navigator::Reset() {
   out_ = NavigatorOutput{};
   counters_ = NavigatorCounters{};
   roll_prev_rad_ = pitch_prev_rad_ = 0.0;
+  tether_offset_N_.setZero();
+  tether_offset_tick_ = -1;
   heli_started_ = false;
 }
 
@@ -94,6 +97,12 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
       out_.deck_pos_meas_N = p;
       out_.deck_pos_meas_tick = s->tick;
       out_.deck_pos_fresh = true;
+      // What the filter makes of the anchor at that tick, for the tether offset.
+      DeckState at_m;
+      if (params_.position_from_tether && deck_.Predict(s->tick, &at_m)) {
+        tether_offset_N_ = p - at_m.p_NS_N;
+        tether_offset_tick_ = s->tick;
+      }
     }
   }
 
@@ -134,6 +143,10 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
 
   // 6. The deck state now, and whether the controller may use the whole output.
   const bool deck_started = deck_.Predict(tick, &out_.deck);
+  if (tether_offset_tick_ >= 0 &&
+      static_cast<double>(tick - tether_offset_tick_) * params_.tick_s <= params_.tether_offset_max_age_s) {
+    out_.deck.p_NS_N += tether_offset_N_;
+  }
   out_.deck_healthy = deck_.health(tick).healthy;
   out_.ready = heli_started_ && deck_started && snap.cable_valid;
   return out_.ready;

@@ -26,6 +26,12 @@ struct NavigatorParams {
   // E15 samples with conditioning <= this are counted as degenerate and not fused
   // [decision: 0.05, the cable within about 3 deg of a direction that hides an angle].
   double degenerate_tol = 0.05;
+  // true: the deck position handed to the controller is the latest E14 loop closure moved
+  // on by the deck filter over its age (p = E14(m) + p_filter(now) - p_filter(m)), so the
+  // position relative to the helicopter keeps the tether's millimetre accuracy and the
+  // helicopter estimate's error cancels in it; false: the deck filter's own position.
+  bool position_from_tether = true;
+  double tether_offset_max_age_s = 0.1;  // older E14 samples leave the filter's position (s), > 0
   HeliEstimatorParams heli;
   DeckEstimatorParams deck;
   void Validate() const;  // throws std::invalid_argument naming the field
@@ -93,6 +99,8 @@ class Navigator {
   NavigatorOutput out_;
   NavigatorCounters counters_;
   double roll_prev_rad_ = 0.0, pitch_prev_rad_ = 0.0;  // last solved E15, for its root choice
+  Vec3 tether_offset_N_ = Vec3::Zero();  // E14(m) - p_filter(m) of the latest E14 sample
+  long long tether_offset_tick_ = -1;
   bool heli_started_ = false;
 };
 
