@@ -70,8 +70,8 @@ BENCHMARK(BM_HlcSolve)->Arg(0)->Arg(1)->ArgNames({"paper_formulation"});
 
 // One 20 s paper run with the trajectory written at 50 Hz to a CSV file, as `run` does;
 // real (wall) time, so the file system's share is counted.
-void BM_PaperRun20s(benchmark::State& st) {
-  const tl::Scenario s = tl::LoadScenario("paper");
+void BM_Run20s(benchmark::State& st, const char* scenario) {
+  const tl::Scenario s = tl::LoadScenario(scenario);
   const std::string dir = (std::filesystem::temp_directory_path() / "tl_bench_run").string();
   std::filesystem::create_directories(dir);
   for (auto _ : st) {
@@ -87,11 +87,13 @@ void BM_PaperRun20s(benchmark::State& st) {
   st.counters["real_time_factor"] =
       benchmark::Counter(s.sim.duration_s * st.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PaperRun20s)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Run20s, paper, "paper")->Unit(benchmark::kMillisecond)->UseRealTime();
+// The paper case flown on the default sensors through the navigator (issue 4).
+BENCHMARK_CAPTURE(BM_Run20s, paper_measured, "paper-measured")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same run with no trajectory written (a campaign that keeps only summaries).
-void BM_PaperRun20sNoOutput(benchmark::State& st) {
-  const tl::Scenario s = tl::LoadScenario("paper");
+void BM_Run20sNoOutput(benchmark::State& st, const char* scenario) {
+  const tl::Scenario s = tl::LoadScenario(scenario);
   for (auto _ : st) {
     const tl::RunResult r = tl::Simulate(s, nullptr);
     if (!r.ok) st.SkipWithError(r.reason.c_str());
@@ -99,6 +101,9 @@ void BM_PaperRun20sNoOutput(benchmark::State& st) {
   st.counters["real_time_factor"] =
       benchmark::Counter(s.sim.duration_s * st.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PaperRun20sNoOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper, "paper")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_measured, "paper-measured")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

@@ -6,6 +6,9 @@
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
 #include "tl/plant/plant.h"
+#include "tl/estimation/navigator.h"
+#include "tl/estimation/tether_geometry.h"
+#include "tl/sensors/sensor_suite.h"
 #include "tl/sim/truth_adapter.h"
 
 namespace {
@@ -36,7 +39,37 @@ TEST(NoAllocation, PlantLlcHlcAndRk4) {
     ref.p_N = tl::Vec3(h.x_d_m, h.y_d_m, h.z_d_m);
     EXPECT_EQ(AllocationsDuring([&] { llc.Update(est, ref, h.dped, h.tension_N, cable.l_B); }), 0) << name;
   }
-  // The counter itself works.
+}
+
+// The sensors and the navigator over 200 ticks of the paper-measured case, default sensors.
+TEST(NoAllocation, SensorSuiteAndNavigator) {
+  const tl::Scenario s = tl::LoadScenario("paper-measured");
+  tl::SensorSuiteState sensors;
+  sensors.Seed(s.seed);
+  tl::Navigator nav(s.sensing.navigator);
+  tl::SensorFrame frame;
+  const tl::StateVec x = tl::InitialState(s);
+  const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
+  long long allocations = 0;
+  for (long long k = 0; k < 200; ++k) {
+    const tl::DeckState deck = tl::DeckAt(s.ship, static_cast<double>(k) * s.sim.dt_s);
+    const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
+    tl::SensorTruth truth{tl::PosN(x), tl::Vec3::Zero(), tl::Euler(x), tl::Vec3::Zero(), cable.length_m,
+                          0.0, 0.0, 0.0, 0.0, 0.0};
+    tl::AnglesFromUnit(cable.l_B, &truth.alpha_rad, &truth.beta_rad);
+    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_B, &truth.alpha_s_rad,
+                      &truth.beta_s_rad);
+    allocations += AllocationsDuring([&] {
+      tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame);
+      nav.Step(k, frame, tl::Vec3::Zero(), 0.0);
+    });
+  }
+  EXPECT_TRUE(nav.output().ready);
+  EXPECT_EQ(allocations, 0);
+}
+
+// The counter itself works.
+TEST(NoAllocation, CounterWorks) {
   EXPECT_GT(tl::testing::SelfCheckAllocations(), 0);
 }
 

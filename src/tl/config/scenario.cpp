@@ -136,6 +136,13 @@ void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
                                 p.cable_angles_deck.sigma.squaredNorm() / 2.0);
   n.deck.meas_sigma[kDeckRoll] = n.deck.meas_sigma[kDeckPitch] = floor(tilt, 1e-4);
   n.deck.meas_sigma[kDeckYaw] = floor(p.ship_heading.sigma[0], 1e-4);
+  // One tether vector sample: cable angles over the cable, attitude over the lever arm
+  // r_HC + l l_hat (about h_d), and the length.
+  const double lever_m = s->controller.h_d_m, cable_m = s->controller.h_d_m - n.r_HC_H.norm();
+  const double ang = std::sqrt(p.cable_angles_heli.sigma.squaredNorm() / 2.0 +
+                               p.cable_angles_heli.quantum.squaredNorm() / 24.0);
+  n.rel_meas_sigma_m = floor(std::hypot(cable_m * ang, lever_m * p.ahrs_euler.sigma.head<2>().norm() / std::sqrt(2.0),
+                                        p.cable_length.sigma[0]), 1e-4);
   est.Number("degenerate_tol", &n.degenerate_tol, Range::Closed(0.0, 0.99));
   YamlSection h = est.Child("heli");
   h.Number("attitude_tau_s", &n.heli.attitude_tau_s, Range::Positive());
@@ -163,7 +170,11 @@ void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
   d.Number("gate_sigma", &n.deck.gate_sigma, Range::Positive());
   d.Number("max_coast_s", &n.deck.max_coast_s, Range::Positive());
   d.Integer("warmup_samples", &n.deck.warmup_samples, 1, 1000000);
-  d.Boolean("position_from_tether", &n.position_from_tether);
+  YamlSection rel = est.Child("relative");
+  rel.Boolean("from_tether", &n.relative_from_tether);
+  rel.Number("accel_psd", &n.rel_accel_psd, Range::Positive());
+  rel.Number("max_age_s", &n.rel_max_age_s, Range::Positive());
+  rel.Finish();
   d.Finish();
   // Ranges between fields (frequencies within their bounds, ...) as the filters check them.
   try {

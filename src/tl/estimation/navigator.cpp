@@ -16,7 +16,9 @@ void NavigatorParams::Validate() const {
   if (!(std::isfinite(tick_s) && tick_s > 0.0)) bad("tick_s", "must be finite and > 0");
   if (!r_HC_H.allFinite()) bad("r_HC_H", "must be finite");
   if (!(degenerate_tol >= 0.0 && degenerate_tol < 1.0)) bad("degenerate_tol", "must be in [0, 1)");
-  if (!(tether_offset_max_age_s > 0.0)) bad("tether_offset_max_age_s", "must be > 0");
+  if (!(std::isfinite(rel_meas_sigma_m) && rel_meas_sigma_m > 0.0)) bad("rel_meas_sigma_m", "must be finite and > 0");
+  if (!(std::isfinite(rel_accel_psd) && rel_accel_psd > 0.0)) bad("rel_accel_psd", "must be finite and > 0");
+  if (!(rel_max_age_s > 0.0)) bad("rel_max_age_s", "must be > 0");
   if (heli.tick_s != tick_s || deck.tick_s != tick_s) bad("tick_s", "heli.tick_s and deck.tick_s must equal it");
   heli.Validate();
   deck.Validate();
@@ -32,8 +34,8 @@ void Navigator::Reset() {
   out_ = NavigatorOutput{};
   counters_ = NavigatorCounters{};
   roll_prev_rad_ = pitch_prev_rad_ = 0.0;
-  tether_offset_N_.setZero();
-  tether_offset_tick_ = -1;
+  rel_started_ = false;
+  rel_last_fix_tick_ = -1;
   heli_started_ = false;
 }
 
@@ -97,13 +99,13 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
       out_.deck_pos_meas_N = p;
       out_.deck_pos_meas_tick = s->tick;
       out_.deck_pos_fresh = true;
-      // What the filter makes of the anchor at that tick, for the tether offset.
-      DeckState at_m;
-      if (params_.position_from_tether && deck_.Predict(s->tick, &at_m)) {
-        tether_offset_N_ = p - at_m.p_NS_N;
-        tether_offset_tick_ = s->tick;
-      }
     }
+  }
+  // The relative state: the tether vector of this tick's sample, no GNSS in it.
+  if (params_.relative_from_tether) {
+    const Snapshot* s = out_.deck_pos_fresh ? At(out_.deck_pos_meas_tick) : nullptr;
+    const Vec3 r = s != nullptr ? Vec3(out_.deck_pos_meas_N - s->p_NH_N) : Vec3::Zero();
+    RelativeStep(tick, a_cmd_N, s != nullptr ? &r : nullptr, s != nullptr ? s->tick : -1);
   }
 
   // 4. E15: deck roll and pitch from both ends of the cable, with the ship's heading.
@@ -143,13 +145,62 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
 
   // 6. The deck state now, and whether the controller may use the whole output.
   const bool deck_started = deck_.Predict(tick, &out_.deck);
-  if (tether_offset_tick_ >= 0 &&
-      static_cast<double>(tick - tether_offset_tick_) * params_.tick_s <= params_.tether_offset_max_age_s) {
-    out_.deck.p_NS_N += tether_offset_N_;
+  if (rel_started_ &&
+      static_cast<double>(tick - rel_last_fix_tick_) * params_.tick_s <= params_.rel_max_age_s) {
+    for (int i = 0; i < 3; ++i) {
+      out_.deck.p_NS_N[i] = out_.heli.p_NH_N[i] + rel_x_[i][0];
+      out_.deck.v_NS_N[i] = out_.heli.v_NH_N[i] + rel_x_[i][1];
+    }
   }
   out_.deck_healthy = deck_.health(tick).healthy;
   out_.ready = heli_started_ && deck_started && snap.cable_valid;
   return out_.ready;
+}
+
+void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_meas_N,
+                             long long meas_tick) {
+  const double dt = params_.tick_s;
+  // Start at the first sample: position measured, velocity from the deck filter's guess.
+  if (!rel_started_) {
+    if (r_meas_N == nullptr) return;
+    const double sr = params_.rel_meas_sigma_m;
+    for (int i = 0; i < 3; ++i) {
+      rel_x_[i] = Eigen::Vector2d((*r_meas_N)[i], 0.0);
+      rel_P_[i] << sr * sr, 0.0, 0.0, 1.0;  // 1 m/s: the relative velocity is unknown
+    }
+    rel_started_ = true;
+    rel_last_fix_tick_ = meas_tick;
+    return;
+  }
+  // Predict one tick with the input a_deck - a_cmd held over it (the deck filter's
+  // acceleration of the last tick, the LLC's command of the interval).
+  Eigen::Matrix2d F;
+  F << 1.0, dt, 0.0, 1.0;
+  const Eigen::Vector2d G(0.5 * dt * dt, dt);
+  const double q = params_.rel_accel_psd * params_.rel_accel_psd;
+  Eigen::Matrix2d Q;
+  Q << q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
+  for (int i = 0; i < 3; ++i) {
+    const double u = out_.deck.a_NS_N[i] - a_cmd_N[i];
+    rel_x_[i] = F * rel_x_[i] + G * (std::isfinite(u) ? u : 0.0);
+    rel_P_[i] = F * rel_P_[i] * F.transpose() + Q;
+  }
+  if (r_meas_N == nullptr) return;
+  // Fuse the sample, moved to this tick by the relative velocity when it is late.
+  const double late_s = static_cast<double>(tick - meas_tick) * dt;
+  const double R = params_.rel_meas_sigma_m * params_.rel_meas_sigma_m;
+  for (int i = 0; i < 3; ++i) {
+    const double z = (*r_meas_N)[i] + rel_x_[i][1] * late_s;
+    if (!std::isfinite(z)) return;
+    Eigen::Matrix2d& P = rel_P_[i];
+    const double S = P(0, 0) + R;
+    const Eigen::Vector2d K = P.col(0) / S;
+    rel_x_[i] += K * (z - rel_x_[i][0]);
+    // Joseph form keeps P symmetric positive.
+    const Eigen::Matrix2d I_KH = Eigen::Matrix2d::Identity() - K * Eigen::RowVector2d(1.0, 0.0);
+    P = I_KH * P * I_KH.transpose() + K * R * K.transpose();
+  }
+  rel_last_fix_tick_ = meas_tick;
 }
 
 }  // namespace tl

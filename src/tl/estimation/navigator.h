@@ -26,12 +26,17 @@ struct NavigatorParams {
   // E15 samples with conditioning <= this are counted as degenerate and not fused
   // [decision: 0.05, the cable within about 3 deg of a direction that hides an angle].
   double degenerate_tol = 0.05;
-  // true: the deck position handed to the controller is the latest E14 loop closure moved
-  // on by the deck filter over its age (p = E14(m) + p_filter(now) - p_filter(m)), so the
-  // position relative to the helicopter keeps the tether's millimetre accuracy and the
-  // helicopter estimate's error cancels in it; false: the deck filter's own position.
-  bool position_from_tether = true;
-  double tether_offset_max_age_s = 0.1;  // older E14 samples leave the filter's position (s), > 0
+  // The relative state from the tether (deck anchor minus helicopter CoM, N axes): the
+  // cable gives r = R_NH (r_HC + l l_hat) to millimetres with no GNSS in it, so a Kalman
+  // filter per axis on [r, r_dot] with the input a_deck - a_cmd (the deck filter's
+  // acceleration minus the LLC's command) gives the relative position and velocity the
+  // controller tracks with, free of the GNSS's noise. The deck position and velocity handed
+  // to the controller are the helicopter estimate plus them. false: the deck filter's own.
+  bool relative_from_tether = true;
+  double rel_meas_sigma_m = 0.003;  // noise of one tether vector sample per axis (m), > 0
+  double rel_accel_psd = 0.5;       // white error of the input a_deck - a_cmd (m/s^2/sqrt(Hz)), > 0
+  // A tether sample older than this (s) leaves the deck filter's position and velocity, > 0.
+  double rel_max_age_s = 0.2;
   HeliEstimatorParams heli;
   DeckEstimatorParams deck;
   void Validate() const;  // throws std::invalid_argument naming the field
@@ -99,8 +104,12 @@ class Navigator {
   NavigatorOutput out_;
   NavigatorCounters counters_;
   double roll_prev_rad_ = 0.0, pitch_prev_rad_ = 0.0;  // last solved E15, for its root choice
-  Vec3 tether_offset_N_ = Vec3::Zero();  // E14(m) - p_filter(m) of the latest E14 sample
-  long long tether_offset_tick_ = -1;
+  // The relative filter: per N axis [r, r_dot] and its 2x2 covariance, at the last Step.
+  std::array<Eigen::Vector2d, 3> rel_x_{};
+  std::array<Eigen::Matrix2d, 3> rel_P_{};
+  bool rel_started_ = false;
+  long long rel_last_fix_tick_ = -1;
+  void RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_meas_N, long long meas_tick);
   bool heli_started_ = false;
 };
 
