@@ -1,0 +1,140 @@
+// The navigator (tl/estimation/navigator.h) on a prescribed flight over the paper's deck
+// with the default sensors: readiness, the relative state from the tether against the
+// GNSS-based one, exact passthrough with ideal sensors, and parameter validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "tl/config/scenario.h"
+#include "tl/estimation/navigator.h"
+#include "tl/estimation/tether_geometry.h"
+#include "tl/plant/plant.h"
+#include "tl/sensors/sensor_suite.h"
+
+namespace {
+
+using tl::Vec3;
+
+// A smooth flight h_d above the deck with small x/y/z excursions and a gentle attitude
+// oscillation; returns position, velocity, acceleration (N) and Euler angles, rates.
+struct Flight {
+  Vec3 p, v, a, euler, w;
+};
+Flight FlightAt(double t) {
+  Flight f;
+  const double hz = 0.2 * std::sin(std::numbers::pi * t);
+  f.p = Vec3(0.1 * std::sin(0.8 * t), 0.1 * std::cos(0.6 * t), -2.0 + hz);
+  f.v = Vec3(0.08 * std::cos(0.8 * t), -0.06 * std::sin(0.6 * t), 0.2 * std::numbers::pi * std::cos(std::numbers::pi * t));
+  f.a = Vec3(-0.064 * std::sin(0.8 * t), -0.036 * std::cos(0.6 * t),
+             -0.2 * std::numbers::pi * std::numbers::pi * std::sin(std::numbers::pi * t));
+  // Small constant-rate-free attitude: Euler rates equal body rates to first order.
+  const double a = 0.05;
+  f.euler = Vec3(a * std::sin(std::numbers::pi * t), a * std::sin(std::numbers::pi * t + 0.5), 0.0);
+  const Vec3 e_dot(a * std::numbers::pi * std::cos(std::numbers::pi * t),
+                   a * std::numbers::pi * std::cos(std::numbers::pi * t + 0.5), 0.0);
+  f.w = tl::EulerRateMatrixInverse(f.euler) * e_dot;
+  return f;
+}
+
+struct RelativeErrors {
+  double pos_rms_m = 0.0, vel_rms_mps = 0.0, abs_pos_rms_m = 0.0;
+  bool ready_by_0p2s = false;
+};
+
+// Flies 20 s through the sensors and the navigator; errors over t >= 5 s of the relative
+// state the controller gets (deck minus helicopter) and of the absolute deck position.
+RelativeErrors Fly(const tl::Scenario& s) {
+  tl::SensorSuiteState sensors;
+  sensors.Seed(s.seed);
+  tl::Navigator nav(s.sensing.navigator);
+  tl::SensorFrame frame;
+  const double dt = s.sim.dt_s;
+  RelativeErrors e;
+  double sp = 0.0, sv = 0.0, sa = 0.0;
+  int n = 0;
+  Vec3 a_prev = Vec3::Zero();
+  for (long long k = 0; k <= 1000; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const Flight f = FlightAt(t);
+    const tl::DeckState deck = tl::DeckAt(s.ship, t);
+    const tl::Mat3 R = tl::RotationFromEuler(f.euler);
+    const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
+    tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
+    tl::AnglesFromUnit(cable.l_B, &truth.alpha_rad, &truth.beta_rad);
+    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_B, &truth.alpha_s_rad, &truth.beta_s_rad);
+    tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame);
+    // The commanded acceleration of the interval that ends now: the true one at its start.
+    const bool ready = nav.Step(k, frame, a_prev, 0.0);
+    a_prev = f.a;
+    if (t <= 0.2 + 1e-9 && ready) e.ready_by_0p2s = true;
+    if (t < 5.0) continue;
+    const tl::NavigatorOutput& o = nav.output();
+    sp += (o.deck.p_NS_N - o.heli.p_NH_N - (deck.p_NS_N - f.p)).squaredNorm();
+    sv += (o.deck.v_NS_N - o.heli.v_NH_N - (deck.v_NS_N - f.v)).squaredNorm();
+    sa += (o.deck.p_NS_N - deck.p_NS_N).squaredNorm();
+    ++n;
+  }
+  e.pos_rms_m = std::sqrt(sp / n);
+  e.vel_rms_mps = std::sqrt(sv / n);
+  e.abs_pos_rms_m = std::sqrt(sa / n);
+  return e;
+}
+
+// The tether measures the relative position to millimetres: the relative filter keeps that,
+// where the difference of two GNSS-based filters' positions carries the GNSS's centimetre
+// (measured: 1.8 mm against 14 mm RMS). Its velocity gains less (40 against 63 mm/s): the
+// filter follows the tether closely (rel_accel_psd 0.5) because the deck filter's
+// acceleration error, its input, is slow and would otherwise bias it.
+TEST(Navigator, RelativeStateFromTheTetherBeatsTheGnssBasedOne) {
+  const tl::Scenario tether = tl::LoadScenario("paper-measured");
+  const tl::Scenario gnss = tl::LoadScenario("paper-measured", {"estimation.relative.from_tether=false"});
+  const RelativeErrors a = Fly(tether), b = Fly(gnss);
+  EXPECT_TRUE(a.ready_by_0p2s);
+  RecordProperty("tether_rel_pos_rms_m", std::to_string(a.pos_rms_m));
+  RecordProperty("tether_rel_vel_rms_mps", std::to_string(a.vel_rms_mps));
+  RecordProperty("gnss_rel_pos_rms_m", std::to_string(b.pos_rms_m));
+  RecordProperty("gnss_rel_vel_rms_mps", std::to_string(b.vel_rms_mps));
+  // One tether sample is good to about 3 mm per axis (navigator's rel_meas_sigma_m).
+  EXPECT_LT(a.pos_rms_m, 0.004);
+  EXPECT_LT(a.pos_rms_m, 0.5 * b.pos_rms_m);
+  EXPECT_LT(a.vel_rms_mps, 0.8 * b.vel_rms_mps);
+  // The absolute deck position still carries the GNSS's centimetre.
+  EXPECT_GT(a.abs_pos_rms_m, 2.0 * a.pos_rms_m);
+  EXPECT_LT(a.abs_pos_rms_m, 0.05);
+}
+
+// Exact sensors: the helicopter estimate is the truth and the relative state exact to
+// rounding once the filter has taken its first tether sample.
+TEST(Navigator, IdealSensorsPassTheHelicopterStateThrough) {
+  const tl::Scenario s = tl::LoadScenario("paper-measured", {"sensing.ideal=true"});
+  const RelativeErrors e = Fly(s);
+  EXPECT_TRUE(e.ready_by_0p2s);
+  // The relative filter still predicts between fixes with the deck filter's acceleration;
+  // fused every tick with a 0.1 mm sigma it stays within a fraction of a millimetre.
+  EXPECT_LT(e.pos_rms_m, 2e-4);
+}
+
+TEST(Navigator, ParametersAreValidated) {
+  const tl::Scenario s = tl::LoadScenario("paper-measured");
+  const auto bad = [&](auto edit, const std::string& field) {
+    tl::NavigatorParams p = s.sensing.navigator;
+    edit(p);
+    try {
+      tl::Navigator nav(p);
+      ADD_FAILURE() << "accepted bad " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  bad([](tl::NavigatorParams& p) { p.tick_s = 0.0; }, "tick_s");
+  bad([](tl::NavigatorParams& p) { p.degenerate_tol = 1.0; }, "degenerate_tol");
+  bad([](tl::NavigatorParams& p) { p.rel_meas_sigma_m = 0.0; }, "rel_meas_sigma_m");
+  bad([](tl::NavigatorParams& p) { p.rel_accel_psd = -1.0; }, "rel_accel_psd");
+  bad([](tl::NavigatorParams& p) { p.heli.tick_s = 0.01; }, "tick_s");
+  bad([](tl::NavigatorParams& p) { p.r_HC_H[0] = std::nan(""); }, "r_HC_H");
+}
+
+}  // namespace
