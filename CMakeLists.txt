@@ -27,6 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 
 add_subdirectory(src/tl)
+add_subdirectory(src/tl/analysis)
 add_subdirectory(apps/tetherland)
 
 enable_testing()

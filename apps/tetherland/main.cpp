@@ -4,15 +4,21 @@
 //   tetherland scenarios [--show NAME]      list the built-ins, or print one's YAML
 //   tetherland linearize [SCENARIO] [--set KEY=VALUE ...]
 //                                           closed-loop eigenvalues about hover
+//   tetherland plot DIR [--format png|svg|pdf]  the paper's figures from a run's output
+//   tetherland report DIR                   one self-contained HTML page: 3D replay, plots
 // Exit status: 0 when the run was carried out (its status, ok or diverged, is in
 // summary.json), 2 on bad input (one line on stderr naming the file, key or line).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
+#include "tl/analysis/figures.h"
+#include "tl/analysis/report.h"
+#include "tl/analysis/run_data.h"
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/scenario.h"
 #include "tl/sim/linearize.h"
@@ -113,6 +119,41 @@ int Linearize(const std::string& scenario_arg, const std::vector<std::string>& s
   return 0;
 }
 
+// Writes the figures of the run in dir into dir (see tl::WriteFigures).
+int Plot(const std::string& dir, const std::string& format_name) {
+  const std::optional<tl::FigureFormat> format = tl::ParseFigureFormat(format_name);
+  if (!format) {
+    std::fprintf(stderr, "error: --format: '%s' is not png, svg or pdf\n", format_name.c_str());
+    return kExitBadInput;
+  }
+  try {
+    for (const std::string& path : tl::WriteFigures(tl::LoadRun(dir), dir, *format)) {
+      std::printf("wrote %s\n", path.c_str());
+    }
+  } catch (const tl::AnalysisError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  return 0;
+}
+
+// Writes dir/report.html for the run in dir (see tl::ReportHtml).
+int Report(const std::string& dir) {
+  try {
+    const std::string html = tl::ReportHtml(tl::ReportDataJson({tl::LoadRun(dir)}));
+    const std::string path = (fs::path(dir) / "report.html").string();
+    if (!tl::WriteFileAtomically(path, html)) {
+      std::fprintf(stderr, "error: %s: cannot write\n", path.c_str());
+      return kExitBadInput;
+    }
+    std::printf("wrote %s (%.2f MB)\n", path.c_str(), static_cast<double>(html.size()) / 1e6);
+  } catch (const tl::AnalysisError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,6 +177,15 @@ int main(int argc, char** argv) {
   std::string show;
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
   list->add_option("--show", show, "print the YAML of one built-in scenario");
+
+  std::string plot_dir, plot_format = "png";
+  CLI::App* plot = app.add_subcommand("plot", "Draw the paper's figures from a run's output folder");
+  plot->add_option("dir", plot_dir, "a run's output folder (trajectory.csv, summary.json)")->required();
+  plot->add_option("--format", plot_format, "png (default), svg or pdf");
+
+  std::string report_dir;
+  CLI::App* report = app.add_subcommand("report", "Write DIR/report.html: 3D replay, plots, metrics");
+  report->add_option("dir", report_dir, "a run's output folder (trajectory.csv, summary.json)")->required();
 
   try {
     app.parse(argc, argv);
@@ -165,5 +215,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*lin) return Linearize(lin_scenario, lin_sets);
+  if (*plot) return Plot(plot_dir, plot_format);
+  if (*report) return Report(report_dir);
   return Run(scenario, out_dir, sets);
 }

@@ -187,6 +187,14 @@ std::string SummaryJson(const Scenario& s, const RunResult& r) {
   j["dt_hlc_s"] = s.dt_hlc_s;
   j["settle_s"] = s.settle_s;
   j["whole_run"] = WindowJson(r.whole);
+  // What the figures and the report draw beside the trajectory: limits, geometry.
+  const InputLimits& lim = s.controller.limits;
+  j["limits"] = {{"flap_max_rad", lim.flap_max_rad}, {"dcol_min", lim.dcol_min},
+                 {"dcol_max", lim.dcol_max},         {"dped_min", lim.dped_min},
+                 {"dped_max", lim.dped_max},         {"tension_min_N", lim.tension_min_N},
+                 {"tension_max_N", lim.tension_max_N}};
+  j["h_d_m"] = s.controller.h_d_m;
+  j["r_hc_m"] = {s.plant.heli.r_HC_H[0], s.plant.heli.r_HC_H[1], s.plant.heli.r_HC_H[2]};
   return j.dump(2) + "\n";
 }
 

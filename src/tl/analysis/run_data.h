@@ -1,0 +1,56 @@
+// A finished run read back from its output folder: trajectory.csv (columns by name, extra
+// columns kept) and summary.json. The loader behind `tetherland plot` and `tetherland
+// report`; it never links the simulator.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tl {
+
+// Bad input to the analysis tools: one line naming the file and what is wrong.
+class AnalysisError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The autopilot's input limits as summary.json records them (`limits`): a, b (rad),
+// dcol and dped (Table I units), F (N).
+struct RunLimits {
+  double flap_max_rad = 0.0;
+  double dcol_min = 0.0, dcol_max = 0.0;
+  double dped_min = 0.0, dped_max = 0.0;
+  double tension_min_N = 0.0, tension_max_N = 0.0;
+};
+
+// One run's outputs. Columns are stored whole, in the file's order; `nan` in the file
+// (not applicable) is NaN here.
+struct RunData {
+  std::string dir;                           // the folder it was read from
+  std::string csv_path;                      // dir/trajectory.csv
+  std::vector<std::string> names;            // column names, in file order
+  std::vector<std::vector<double>> columns;  // columns[i] holds names[i], one value a row
+  std::string summary_json;                  // summary.json as read ("" if there is none)
+  std::string scenario;                      // summary's `scenario`, else the folder's name
+  double settle_s = 4.0;                     // summary's `settle_s` (the metrics window)
+  std::optional<RunLimits> limits;           // summary's `limits`, when recorded
+  double h_d_m = 2.0;                        // summary's `h_d_m`: CoM height above anchor
+  double r_hc_m[3] = {0.0, 0.0, 0.5};        // summary's `r_hc_m`: cable attachment, body
+
+  // Number of rows.
+  size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+  // The column called name, or nullptr.
+  const std::vector<double>* Find(std::string_view name) const;
+  // The column called name; throws AnalysisError naming the CSV file if there is none.
+  const std::vector<double>& Column(std::string_view name) const;
+};
+
+// Reads DIR/trajectory.csv (required: a header and at least one row, every field a number
+// or nan/inf) and DIR/summary.json (optional; a JSON object if present). Throws
+// AnalysisError "<file>: line N: what" on bad input.
+RunData LoadRun(const std::string& dir);
+
+}  // namespace tl
