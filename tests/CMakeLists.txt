@@ -1,6 +1,8 @@
 # Every tests/test_*.cpp is one GoogleTest executable under CTest.
 # Label "unit" (also run under sanitizers in CI) for all but test_closed_loop*.cpp,
-# which run whole scenarios and are labelled "closedloop".
+# which run whole scenarios and are labelled "closedloop", and test_figures.cpp, which
+# runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures".
+find_package(PNG REQUIRED)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${_tests})
   get_filename_component(name ${src} NAME_WE)
@@ -9,10 +11,22 @@ foreach(src ${_tests})
                         $<TARGET_NAME_IF_EXISTS:tl_sensors> $<TARGET_NAME_IF_EXISTS:tl_estimation>)
   target_compile_definitions(${name} PRIVATE TL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              TL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(name MATCHES "^test_(analysis|figures)")
+    target_link_libraries(${name} PRIVATE tl_analysis nlohmann_json::nlohmann_json PNG::PNG)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   if(name MATCHES "^test_closed_loop")
     set_tests_properties(${name} PROPERTIES LABELS closedloop)
+  elseif(name STREQUAL "test_figures")
+    set_tests_properties(${name} PROPERTIES LABELS figures)
   else()
     set_tests_properties(${name} PROPERTIES LABELS unit)
   endif()
 endforeach()
+
+# The report in a real browser: headless Debian Chromium driven by playwright-core
+# (report/node_modules, installed by the build's npm ci). Label "browser".
+add_test(NAME browser_report
+         COMMAND ${TL_NODE} --test ${PROJECT_SOURCE_DIR}/tests/browser/report.test.mjs)
+set_tests_properties(browser_report PROPERTIES LABELS browser TIMEOUT 300
+                     ENVIRONMENT "TL_BINARY_DIR=${PROJECT_BINARY_DIR}")

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_runner.h"
 #include "temp_dir.h"
 #include <nlohmann/json.hpp>
 
@@ -22,8 +23,6 @@ using nlohmann::json;
 
 namespace {
 
-const std::string kBinary = TL_BINARY_DIR "/tetherland";
-
 // The contract's trajectory.csv columns, in order.
 const std::vector<std::string> kColumns = {
     "t",   "x",   "y",   "z",   "phi", "theta", "psi", "u",   "v",   "w",       "p",     "q",
@@ -31,50 +30,11 @@ const std::vector<std::string> kColumns = {
     "z_s", "phi_s", "theta_s", "psi_s", "hlc_residual"};
 
 using tl::testing::TempDir;
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct CliResult {
-  int rc = -1;
-  std::string out, err;
-};
-
-// Runs tetherland with args in folder cwd; stdout and stderr captured in files beside it.
-CliResult RunCli(const std::vector<std::string>& args, const fs::path& cwd) {
-  static int counter = 0;
-  const fs::path cap = cwd.parent_path() / (cwd.filename().string() + ".cap" + std::to_string(counter++));
-  std::string cmd = "cd ";
-  cmd += Quote(cwd.string());
-  cmd += " && ";
-  cmd += Quote(kBinary);
-  for (const std::string& a : args) {
-    cmd += ' ';
-    cmd += Quote(a);
-  }
-  cmd += " >";
-  cmd += Quote(cap.string() + ".out");
-  cmd += " 2>";
-  cmd += Quote(cap.string() + ".err");
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadFile(cap.string() + ".out");
-  r.err = ReadFile(cap.string() + ".err");
-  fs::remove(cap.string() + ".out");
-  fs::remove(cap.string() + ".err");
-  return r;
-}
+using tl::testing::CliResult;
+using tl::testing::ExpectOneLine;
+using tl::testing::CountLines;
+using tl::testing::ReadFile;
+using tl::testing::RunCli;
 
 std::vector<std::string> Split(const std::string& s, char sep) {
   std::vector<std::string> parts;
@@ -93,18 +53,6 @@ std::vector<std::string> Lines(const std::string& s) {
 }
 
 bool Contains(const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; }
-
-int CountLines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-// stderr of a bad-input run: exactly one non-empty line.
-void ExpectOneLine(const std::string& err) {
-  EXPECT_EQ(CountLines(err), 1) << "stderr must be exactly one line, got:\n" << err;
-  EXPECT_TRUE(!err.empty() && err.back() == '\n' && err.size() > 1) << "stderr: '" << err << "'";
-}
 
 constexpr const char* kCsvHeader = "t,a,b,dcol,dped,F\n";
 

@@ -68,7 +68,8 @@ function showRun(run, hook) {
   seek(0);
   requestAnimationFrame(frame);
 
-  Object.assign(hook, {
+  // Getters stay live: copy property descriptors, not values.
+  Object.defineProperties(hook, Object.getOwnPropertyDescriptors({
     run, seek, setPlaying,
     get index() { return index; },
     get renderedIndex() { return rendered; },
@@ -77,12 +78,13 @@ function showRun(run, hook) {
     canvas: replay?.canvas ?? null,
     replayInfo: replay?.info ?? null,
     plots: plots.charts,
-  });
+  }));
   return () => { stop = true; };
 }
 
 function main() {
-  const hook = { ready: false };
+  const hook = {};
+  Object.defineProperty(hook, 'ready', { value: false, writable: true, configurable: true });
   window.tetherland = hook;
   const data = loadData();
   let teardown = showRun(data.runs[0], hook);

@@ -57,7 +57,11 @@ export function createPlots(container, run, onSeek) {
     charts.push(u);
   }
   let index = 0;
-  const sync = (u) => u.setCursor({ left: u.valToPos(run.t[index], 'x'), top: 10 });
+  // The cursor line at the replay's time, and the legend at exactly its row.
+  const sync = (u) => {
+    u.setCursor({ left: u.valToPos(run.t[index], 'x'), top: 10 });
+    if (u.cursor.idx !== index) u.setLegend({ idx: index });
+  };
   window.addEventListener('resize', () => {
     for (const u of charts) u.setSize({ width: Math.max(380, u.root.parentNode.clientWidth - 8), height: 220 });
     charts.forEach(sync);

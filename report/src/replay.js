@@ -47,7 +47,6 @@ function buildHelicopter() {
   // Main rotor disc (translucent, radius 0.9 m) with two blades that turn.
   const disc = new Mesh(new CircleGeometry(0.9, 40),
     mat(0x555555, { transparent: true, opacity: 0.22, side: DoubleSide, depthWrite: false }));
-  disc.rotation.x = Math.PI / 2;  // the disc's plane is the body x-y plane
   disc.position.z = -0.56;
   heli.add(disc);
   const blades = new Group();
@@ -55,9 +54,10 @@ function buildHelicopter() {
   blades.add(new Mesh(new BoxGeometry(1.8, 0.07, 0.015), dark));
   blades.add(new Mesh(new BoxGeometry(0.07, 1.8, 0.015), dark));
   heli.add(blades);
-  // Tail rotor disc, in the body x-z plane.
+  // Tail rotor disc, in the body x-z plane (a circle lies in x-y: turn it about x).
   const tail = new Mesh(new CircleGeometry(0.22, 24),
     mat(0x555555, { transparent: true, opacity: 0.35, side: DoubleSide, depthWrite: false }));
+  tail.rotation.x = Math.PI / 2;
   tail.position.set(-1.75, 0.09, -0.3);
   heli.add(tail);
   return { heli, blades };

@@ -8,6 +8,7 @@ pkg_check_modules(PLPLOTCXX REQUIRED IMPORTED_TARGET plplot-c++)
 # node_modules/.package-lock.json, so a current node_modules is left alone), then esbuild
 # bundles report/src into one script and stylesheet, and the page is compiled in.
 find_program(TL_NPM npm REQUIRED)
+find_program(TL_NODE node REQUIRED)
 set(_web ${PROJECT_SOURCE_DIR}/report)
 set(_npm_stamp ${_web}/node_modules/.package-lock.json)
 add_custom_command(
