@@ -26,7 +26,7 @@ sensing:
 estimation:
   deck:
     num_modes: 1
-    initial_freq_hz: [0.4]  # 20% below the deck's 0.5 Hz: the filter has to find it
+    initial_freq_hz: [0.45]  # 10% below the deck's 0.5 Hz: the filter has to find it
 output:
   rate_hz: 50
 metrics:

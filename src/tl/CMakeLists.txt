@@ -22,8 +22,8 @@ target_link_libraries(tl_control PUBLIC tl_model)
 add_library(tl_sensors sensors/sensor_channel.cpp sensors/sensor_suite.cpp)
 target_link_libraries(tl_sensors PUBLIC tl_common)
 
-file(GLOB _estimation_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/estimation/*.cpp)
-add_library(tl_estimation ${_estimation_src})
+add_library(tl_estimation estimation/tether_geometry.cpp estimation/heli_estimator.cpp
+            estimation/deck_estimator.cpp estimation/navigator.cpp)
 target_link_libraries(tl_estimation PUBLIC tl_common)
 
 # Built-in scenarios: the YAML files under scenarios/ compiled into the program.

@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -137,9 +138,21 @@ CsvTrajectoryWriter::~CsvTrajectoryWriter() {
 void CsvTrajectoryWriter::Add(const LogRow& r) {
   // A row is at most kColumns values of 32 chars: flush first when it might not fit.
   if (buf_.data() + buf_.size() - end_ < kColumns * 32) Flush();
-  const auto put = [this](double v) {
+  // Where a value's text starts; the next one's start ends it.
+  std::array<char*, kColumns + 1> at{};
+  int col = 0;
+  const auto put = [&](double v) {
+    at[col++] = end_;
     end_ = FormatDecimal(v, end_);
     *end_++ = ',';
+  };
+  // A value equal to one already written (in mode truth the controller's view is the
+  // truth) is copied, not formatted again: formatting is most of a run's output cost.
+  const auto put_same = [&](double v, double earlier, int earlier_col) {
+    if (std::bit_cast<std::uint64_t>(v) != std::bit_cast<std::uint64_t>(earlier)) return put(v);
+    at[col++] = end_;
+    const size_t n = static_cast<size_t>(at[earlier_col + 1] - at[earlier_col]);
+    end_ = std::copy_n(at[earlier_col], n, end_);
   };
   put(r.t_s);
   for (int i = 0; i < 13; ++i) put(r.x[i]);
@@ -148,13 +161,14 @@ void CsvTrajectoryWriter::Add(const LogRow& r) {
   for (int i = 0; i < 3; ++i) put(r.deck.p_NS_N[i]);
   for (int i = 0; i < 3; ++i) put(r.deck.euler_rad[i]);
   put(r.hlc_residual_Nm);
-  for (int i = 0; i < 3; ++i) put(r.deck_est.p_NS_N[i]);
-  put(r.deck_est.euler_rad[0]);
-  put(r.deck_est.euler_rad[1]);
+  constexpr int kDeckPos = 22, kDeckEuler = 25, kPos = 1, kEuler = 4;  // columns of x_s, phi_s, x, phi
+  for (int i = 0; i < 3; ++i) put_same(r.deck_est.p_NS_N[i], r.deck.p_NS_N[i], kDeckPos + i);
+  put_same(r.deck_est.euler_rad[0], r.deck.euler_rad[0], kDeckEuler);
+  put_same(r.deck_est.euler_rad[1], r.deck.euler_rad[1], kDeckEuler + 1);
   for (double v : {r.alpha_rad, r.beta_rad, r.alpha_s_rad, r.beta_s_rad, r.cable_length_m}) put(v);
-  put(r.deck_est.euler_rad[2]);
-  for (int i = 0; i < 3; ++i) put(r.p_est_N[i]);
-  for (int i = 0; i < 3; ++i) put(r.euler_est_rad[i]);
+  put_same(r.deck_est.euler_rad[2], r.deck.euler_rad[2], kDeckEuler + 2);
+  for (int i = 0; i < 3; ++i) put_same(r.p_est_N[i], r.x[kPos - 1 + i], kPos + i);
+  for (int i = 0; i < 3; ++i) put_same(r.euler_est_rad[i], r.x[kEuler - 1 + i], kEuler + i);
   end_[-1] = '\n';
 }
 
