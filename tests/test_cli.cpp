@@ -257,13 +257,17 @@ TEST_F(Cli, RunPaperMeasuredWritesTheEstimationColumnsAndKeys) {
     const size_t i = Col(header, c);
     // Raw samples may be missing only before the first one arrives (t < 0.1 s).
     for (const auto& row : rows) {
-      if (row[0] >= 0.1) ASSERT_TRUE(std::isfinite(row[i])) << c << " at t = " << row[0];
+      if (row[0] >= 0.1) {
+        ASSERT_TRUE(std::isfinite(row[i])) << c << " at t = " << row[0];
+      }
     }
   }
   // The estimate follows the deck: within 1 deg of the true roll after 4 s.
   const size_t phi = Col(header, "phi_s"), phi_est = Col(header, "phi_s_est");
   for (const auto& row : rows) {
-    if (row[0] >= 4.0) ASSERT_NEAR(row[phi_est], row[phi], 1.0 * 3.14159265358979323846 / 180.0) << row[0];
+    if (row[0] >= 4.0) {
+      ASSERT_NEAR(row[phi_est], row[phi], 1.0 * 3.14159265358979323846 / 180.0) << row[0];
+    }
   }
   const json j = CheckSummary(out / "summary.json");
   EXPECT_EQ(j.value("status", ""), "ok");
