@@ -149,6 +149,14 @@ TEST(PlotAndReport, BadInputExitsTwoWithOneLineNamingTheFile) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("few/trajectory.csv: no column 'x_s'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(base + "/few/fig4_states.png"));
+  // An output PLplot cannot open (a folder where its temporary file goes; chmod does not
+  // stop root): one line, exit 2, instead of PLplot's own exit.
+  ASSERT_EQ(RunCli({"run", "paper", "--set", "sim.duration_s=1", "--out", base + "/blocked"}, d.path()).rc, 0);
+  fs::create_directories(base + "/blocked/fig4_states.png.partial");
+  const auto w = RunCli({"plot", base + "/blocked"}, d.path());
+  EXPECT_EQ(w.rc, 2);
+  EXPECT_NE(w.err.find("fig4_states.png: cannot write"), std::string::npos) << w.err;
+  ExpectOneLine(w.err);
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -161,6 +163,12 @@ std::string Render(const Figure& fig, const std::vector<double>& t, const std::s
                    FigureFormat format) {
   const std::string path = (fs::path(out_dir) / (fig.stem + "." + Extension(format))).string();
   const std::string tmp = path + ".partial";
+  // PLplot ends the process on a file it cannot open: find that out first, as an error.
+  if (std::FILE* probe = std::fopen(tmp.c_str(), "wb")) {
+    std::fclose(probe);
+  } else {
+    throw AnalysisError(path + ": cannot write: " + std::strerror(errno));
+  }
   {
     plstream pls;
     pls.sdev(format == FigureFormat::kPng ? "pngcairo"
