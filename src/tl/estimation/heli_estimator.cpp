@@ -108,18 +108,8 @@ int HeliEstimator::Slot(long long tick) {
 
 void HeliEstimator::PredictFilter(double dt_s, const Vec3& a_N) {
   // Double integrator with constant input; white acceleration noise of density q.
-  const double dt2 = dt_s * dt_s;
   for (int i = 0; i < 3; ++i) {
-    AxisFilter& f = axis_[i];
-    const double q = params_.accel_noise_psd[i] * params_.accel_noise_psd[i];
-    f.p_m += f.v_mps * dt_s + 0.5 * a_N[i] * dt2;
-    f.v_mps += a_N[i] * dt_s;
-    // P <- F P F^T + Q with F = [1 dt; 0 1].
-    const double Ppp = f.Ppp + 2.0 * dt_s * f.Ppv + dt2 * f.Pvv;
-    const double Ppv = f.Ppv + dt_s * f.Pvv;
-    f.Ppp = Ppp + q * dt2 * dt_s / 3.0;
-    f.Ppv = Ppv + q * dt2 / 2.0;
-    f.Pvv += q * dt_s;
+    axis_[i].Predict(dt_s, a_N[i], params_.accel_noise_psd[i] * params_.accel_noise_psd[i]);
   }
 }
 
@@ -211,7 +201,7 @@ HeliEstimatorStatus HeliEstimator::FuseGnss(long long measured_tick, const Vec3*
   if (!have_gnss_) {
     if (p_NH_N == nullptr) return HeliEstimatorStatus::kNotStarted;
     for (int i = 0; i < 3; ++i) {
-      AxisFilter& f = axis_[i];
+      PosVelFilter& f = axis_[i];
       f.p_m = (*p_NH_N)[i];
       f.v_mps = v_NH_N != nullptr ? (*v_NH_N)[i] : 0.0;
       f.Ppp = sp[i] * sp[i];
@@ -230,25 +220,8 @@ HeliEstimatorStatus HeliEstimator::FuseGnss(long long measured_tick, const Vec3*
 
   // Scalar updates per axis: position (H = [1 0]) then velocity (H = [0 1]).
   for (int i = 0; i < 3; ++i) {
-    AxisFilter& f = axis_[i];
-    if (p_NH_N != nullptr) {
-      const double S = f.Ppp + sp[i] * sp[i];
-      const double k0 = f.Ppp / S, k1 = f.Ppv / S, nu = (*p_NH_N)[i] - f.p_m;
-      f.p_m += k0 * nu;
-      f.v_mps += k1 * nu;
-      f.Pvv -= k1 * f.Ppv;
-      f.Ppv -= k0 * f.Ppv;
-      f.Ppp -= k0 * f.Ppp;
-    }
-    if (v_NH_N != nullptr) {
-      const double S = f.Pvv + sv[i] * sv[i];
-      const double k0 = f.Ppv / S, k1 = f.Pvv / S, nu = (*v_NH_N)[i] - f.v_mps;
-      f.p_m += k0 * nu;
-      f.v_mps += k1 * nu;
-      f.Ppp -= k0 * f.Ppv;
-      f.Ppv -= k1 * f.Ppv;
-      f.Pvv -= k1 * f.Pvv;
-    }
+    if (p_NH_N != nullptr) axis_[i].FusePosition((*p_NH_N)[i], sp[i] * sp[i]);
+    if (v_NH_N != nullptr) axis_[i].FuseVelocity((*v_NH_N)[i], sv[i] * sv[i]);
   }
   last_gnss_tick_ = std::max(last_gnss_tick_, measured_tick);
   return HeliEstimatorStatus::kOk;

@@ -21,6 +21,7 @@
 #include <array>
 
 #include "tl/control/controller_types.h"
+#include "tl/estimation/pos_vel_filter.h"
 
 namespace tl {
 
@@ -100,15 +101,11 @@ class HeliEstimator {
 
  private:
   // One N axis's [p, v] Kalman filter: mean and (symmetric) covariance.
-  struct AxisFilter {
-    double p_m = 0.0, v_mps = 0.0;
-    double Ppp = 0.0, Ppv = 0.0, Pvv = 0.0;  // m^2, m^2/s, m^2/s^2
-  };
   static int Slot(long long tick);  // ring-buffer index of a tick
   void PredictFilter(double dt_s, const Vec3& a_N);  // mean and covariance over dt_s
 
   HeliEstimatorParams params_;
-  std::array<AxisFilter, 3> axis_{};                  // at filter_tick_
+  std::array<PosVelFilter, 3> axis_{};                  // at filter_tick_
   std::array<Vec3, kHeliHistoryTicks> a_cmd_hist_{};  // a_cmd_N (m/s^2) over [t, t + 1)
   std::array<Vec3, kHeliHistoryTicks> euler_hist_{};  // attitude estimate (rad) at tick t
   long long tick_ = 0;             // the last Step's tick

@@ -93,8 +93,7 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
       const Vec3 p = DeckPositionFromTether(s->p_NH_N, s->R_NH, params_.r_HC_H, snap.length_m,
                                             f.cable_angles_heli.value[0], f.cable_angles_heli.value[1]);
       for (int i = 0; i < 3; ++i) {
-        counters_.deck_rejected += deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]) ==
-                                   DeckUpdateStatus::kRejected;
+        deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]);
       }
       out_.deck_pos_meas_N = p;
       out_.deck_pos_meas_tick = s->tick;
@@ -123,8 +122,8 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
         ++counters_.tilt_solved;
         roll_prev_rad_ = r.roll_rad;
         pitch_prev_rad_ = r.pitch_rad;
-        counters_.deck_rejected += deck_.Update(kDeckRoll, s->tick, r.roll_rad) == DeckUpdateStatus::kRejected;
-        counters_.deck_rejected += deck_.Update(kDeckPitch, s->tick, r.pitch_rad) == DeckUpdateStatus::kRejected;
+        deck_.Update(kDeckRoll, s->tick, r.roll_rad);
+        deck_.Update(kDeckPitch, s->tick, r.pitch_rad);
         out_.deck_roll_meas_rad = r.roll_rad;
         out_.deck_pitch_meas_rad = r.pitch_rad;
         out_.deck_tilt_meas_tick = s->tick;
@@ -139,8 +138,7 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
 
   // 5. The ship's heading feeds the yaw channel directly.
   if (f.ship_heading.fresh) {
-    counters_.deck_rejected += deck_.Update(kDeckYaw, f.ship_heading.measured_tick, f.ship_heading.value[0]) ==
-                               DeckUpdateStatus::kRejected;
+    deck_.Update(kDeckYaw, f.ship_heading.measured_tick, f.ship_heading.value[0]);
   }
 
   // 6. The deck state now, and whether the controller may use the whole output.
@@ -148,11 +146,13 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
   if (rel_started_ &&
       static_cast<double>(tick - rel_last_fix_tick_) * params_.tick_s <= params_.rel_max_age_s) {
     for (int i = 0; i < 3; ++i) {
-      out_.deck.p_NS_N[i] = out_.heli.p_NH_N[i] + rel_x_[i][0];
-      out_.deck.v_NS_N[i] = out_.heli.v_NH_N[i] + rel_x_[i][1];
+      out_.deck.p_NS_N[i] = out_.heli.p_NH_N[i] + rel_[i].p_m;
+      out_.deck.v_NS_N[i] = out_.heli.v_NH_N[i] + rel_[i].v_mps;
     }
   }
-  out_.deck_healthy = deck_.health(tick).healthy;
+  const DeckEstimatorHealth health = deck_.health(tick);
+  out_.deck_healthy = health.healthy;
+  counters_.deck_rejected = health.rejected;
   out_.ready = heli_started_ && deck_started && snap.cable_valid;
   return out_.ready;
 }
@@ -160,45 +160,29 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
 void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_meas_N,
                              long long meas_tick) {
   const double dt = params_.tick_s;
-  // Start at the first sample: position measured, velocity from the deck filter's guess.
+  // Start at the first sample: position measured, velocity unknown (1 m/s).
+  const double R = params_.rel_meas_sigma_m * params_.rel_meas_sigma_m;
   if (!rel_started_) {
     if (r_meas_N == nullptr) return;
-    const double sr = params_.rel_meas_sigma_m;
-    for (int i = 0; i < 3; ++i) {
-      rel_x_[i] = Eigen::Vector2d((*r_meas_N)[i], 0.0);
-      rel_P_[i] << sr * sr, 0.0, 0.0, 1.0;  // 1 m/s: the relative velocity is unknown
-    }
+    for (int i = 0; i < 3; ++i) rel_[i] = PosVelFilter{(*r_meas_N)[i], 0.0, R, 0.0, 1.0};
     rel_started_ = true;
     rel_last_fix_tick_ = meas_tick;
     return;
   }
   // Predict one tick with the input a_deck - a_cmd held over it (the deck filter's
   // acceleration of the last tick, the LLC's command of the interval).
-  Eigen::Matrix2d F;
-  F << 1.0, dt, 0.0, 1.0;
-  const Eigen::Vector2d G(0.5 * dt * dt, dt);
   const double q = params_.rel_accel_psd * params_.rel_accel_psd;
-  Eigen::Matrix2d Q;
-  Q << q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
   for (int i = 0; i < 3; ++i) {
     const double u = out_.deck.a_NS_N[i] - a_cmd_N[i];
-    rel_x_[i] = F * rel_x_[i] + G * (std::isfinite(u) ? u : 0.0);
-    rel_P_[i] = F * rel_P_[i] * F.transpose() + Q;
+    rel_[i].Predict(dt, std::isfinite(u) ? u : 0.0, q);
   }
   if (r_meas_N == nullptr) return;
   // Fuse the sample, moved to this tick by the relative velocity when it is late.
   const double late_s = static_cast<double>(tick - meas_tick) * dt;
-  const double R = params_.rel_meas_sigma_m * params_.rel_meas_sigma_m;
   for (int i = 0; i < 3; ++i) {
-    const double z = (*r_meas_N)[i] + rel_x_[i][1] * late_s;
+    const double z = (*r_meas_N)[i] + rel_[i].v_mps * late_s;
     if (!std::isfinite(z)) return;
-    Eigen::Matrix2d& P = rel_P_[i];
-    const double S = P(0, 0) + R;
-    const Eigen::Vector2d K = P.col(0) / S;
-    rel_x_[i] += K * (z - rel_x_[i][0]);
-    // Joseph form keeps P symmetric positive.
-    const Eigen::Matrix2d I_KH = Eigen::Matrix2d::Identity() - K * Eigen::RowVector2d(1.0, 0.0);
-    P = I_KH * P * I_KH.transpose() + K * R * K.transpose();
+    rel_[i].FusePosition(z, R);
   }
   rel_last_fix_tick_ = meas_tick;
 }

@@ -14,6 +14,7 @@
 #include "tl/control/controller_types.h"
 #include "tl/estimation/deck_estimator.h"
 #include "tl/estimation/heli_estimator.h"
+#include "tl/estimation/pos_vel_filter.h"
 
 namespace tl {
 
@@ -63,7 +64,7 @@ struct NavigatorCounters {
   long long tilt_solved = 0;        // E15 samples solved and offered to the deck filter
   long long tilt_degenerate = 0;    // E15 samples refused: conditioning <= degenerate_tol
   long long tilt_inconsistent = 0;  // E15 samples with no real solution
-  long long deck_rejected = 0;      // deck samples the filter's gate rejected
+  long long deck_rejected = 0;      // deck samples the filter's gate rejected (its own count)
   long long missing_history = 0;    // late samples whose tick's helicopter estimate was gone
 };
 
@@ -104,9 +105,8 @@ class Navigator {
   NavigatorOutput out_;
   NavigatorCounters counters_;
   double roll_prev_rad_ = 0.0, pitch_prev_rad_ = 0.0;  // last solved E15, for its root choice
-  // The relative filter: per N axis [r, r_dot] and its 2x2 covariance, at the last Step.
-  std::array<Eigen::Vector2d, 3> rel_x_{};
-  std::array<Eigen::Matrix2d, 3> rel_P_{};
+  // The relative filter: per N axis r (p_m) and r_dot (v_mps), at the last Step.
+  std::array<PosVelFilter, 3> rel_{};
   bool rel_started_ = false;
   long long rel_last_fix_tick_ = -1;
   void RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_meas_N, long long meas_tick);
