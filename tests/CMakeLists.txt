@@ -1,7 +1,8 @@
 # Every tests/test_*.cpp is one GoogleTest executable under CTest.
 # Label "unit" (also run under sanitizers in CI) for all but test_closed_loop*.cpp,
 # which run whole scenarios and are labelled "closedloop", and test_figures.cpp, which
-# runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures".
+# runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures", and
+# test_golden.cpp (outputs bit for bit against tests/golden/), labelled "golden".
 find_package(PNG REQUIRED)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${_tests})
@@ -10,12 +11,14 @@ foreach(src ${_tests})
   target_link_libraries(${name} PRIVATE tl_sim GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              TL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(name MATCHES "^test_(analysis|figures)")
+  if(name MATCHES "^test_(analysis|figures|golden)")
     target_link_libraries(${name} PRIVATE tl_analysis nlohmann_json::nlohmann_json PNG::PNG)
   endif()
   add_test(NAME ${name} COMMAND ${name})
   if(name MATCHES "^test_closed_loop")
     set_tests_properties(${name} PROPERTIES LABELS closedloop)
+  elseif(name STREQUAL "test_golden")
+    set_tests_properties(${name} PROPERTIES LABELS golden)
   elseif(name STREQUAL "test_figures")
     set_tests_properties(${name} PROPERTIES LABELS figures)
   else()
