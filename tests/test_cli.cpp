@@ -1,11 +1,14 @@
 // The tetherland command line, run as a subprocess: exit codes, the one-line error on
 // stderr, the output files of a run and the cleanup of stale results after bad input.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -372,6 +375,16 @@ TEST_F(Cli, OpenLoopNegativeTensionIsCountedInTheSummary) {
 
 namespace {
 
+// Every file under dir with its bytes: a refused run must leave the folder as it was.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  if (!fs::exists(dir)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = ReadFile(e.path());
+  }
+  return files;
+}
+
 struct BadCase {
   std::string what;                  // for the trace
   std::string yaml;                  // scenario text (written to bad.yaml) unless empty
@@ -389,6 +402,7 @@ class CliBad : public Cli {
     const CliResult g = Run({"run", good, "--out", out_.string()});
     ASSERT_EQ(g.rc, 0) << g.err;
     ASSERT_TRUE(fs::exists(out_ / "summary.json"));
+    const auto before = Snapshot(out_);
 
     const std::string csv = (dir_.path() / "in.csv").string();
     fs::remove(csv);
@@ -402,7 +416,7 @@ class CliBad : public Cli {
       for (size_t p; (p = n.find('%')) != std::string::npos;) n.replace(p, 1, csv);
       EXPECT_TRUE(Contains(r.err, n)) << "stderr must contain '" << n << "': " << r.err;
     }
-    EXPECT_FALSE(fs::exists(out_ / "summary.json")) << "a stale summary.json was left behind";
+    EXPECT_EQ(Snapshot(out_), before) << "a refused run changed the output folder";
   }
   fs::path out_ = dir_.path() / "res";
 };
@@ -471,25 +485,22 @@ TEST_F(Cli, OutFolderThatIsAFileIsBadInput) {
   EXPECT_TRUE(Contains(r.err, file)) << r.err;
 }
 
-// Bug: with the default output folder a good run writes out/<name key> but a bad run
-// clears out/<file stem>; when the scenario's name: differs from its file stem, the
-// earlier summary.json survives the bad run.
-TEST_F(Cli, BadRunClearsTheDefaultFolderAGoodRunOfTheSameFileWrote) {
+// A refused run leaves the last good results of that scenario as they were (before issue
+// 9 a typo in --set deleted them).
+TEST_F(Cli, BadRunLeavesTheDefaultFolderAsItWas) {
   dir_.Write("cwd/case.yaml", "name: renamed\n" + kShortYaml);
   const CliResult g = Run({"run", "case.yaml"});
   ASSERT_EQ(g.rc, 0) << g.err;
-  bool wrote = false;
-  for (const auto& e : fs::recursive_directory_iterator(cwd_ / "out")) {
-    wrote = wrote || e.path().filename() == "summary.json";
-  }
-  ASSERT_TRUE(wrote);
+  const auto before = Snapshot(cwd_ / "out");
+  ASSERT_TRUE(before.count("case/summary.json"));
   dir_.Write("cwd/case.yaml", "name: renamed\nsim:\n  duration_s: -1\n");
   const CliResult b = Run({"run", "case.yaml"});
   EXPECT_EQ(b.rc, 2);
   ExpectOneLine(b.err);
-  for (const auto& e : fs::recursive_directory_iterator(cwd_ / "out")) {
-    EXPECT_NE(e.path().filename(), "summary.json") << "stale " << e.path();
-  }
+  EXPECT_EQ(Snapshot(cwd_ / "out"), before);
+  const CliResult t = Run({"run", "case.yaml", "--set", "sim.dt=0.01"});
+  EXPECT_EQ(t.rc, 2);
+  EXPECT_EQ(Snapshot(cwd_ / "out"), before);
 }
 
 // Gap: a command-line error (CLI11) prints two lines on stderr (the error, then
@@ -516,12 +527,149 @@ TEST_F(Cli, SetOverridesAKeyAndABadOneIsBadInput) {
   EXPECT_DOUBLE_EQ(j.value("sim_time_s", 0.0), 0.3);
   for (const std::string set : {"sim.dt=0.01", "sim.duration_s=-1", "sim.duration_s"}) {
     SCOPED_TRACE("--set " + set);
-    ASSERT_TRUE(fs::exists(out / "summary.json"));
+    const auto before = Snapshot(out);
+    ASSERT_TRUE(before.count("summary.json"));
     const CliResult b = Run({"run", yaml, "--out", out.string(), "--set", set});
     EXPECT_EQ(b.rc, 2) << b.err;
     ExpectOneLine(b.err);
     EXPECT_TRUE(Contains(b.err, set.substr(0, set.find('=')))) << b.err;
-    EXPECT_FALSE(fs::exists(out / "summary.json")) << "a stale summary.json was left behind";
+    EXPECT_EQ(Snapshot(out), before) << "a refused run changed the output folder";
     ASSERT_EQ(Run({"run", yaml, "--out", out.string()}).rc, 0);
   }
+}
+
+// ---------------------------------------------------------------- issue 9: hardening
+
+TEST_F(Cli, ShowOfAnUnknownBuiltinListsTheBuiltins) {
+  const CliResult r = Run({"scenarios", "--show", "papr"});
+  EXPECT_EQ(r.rc, 2);
+  ExpectOneLine(r.err);
+  EXPECT_TRUE(Contains(r.err, "paper, paper-literal")) << r.err;
+}
+
+TEST_F(Cli, AFolderAsTheScenarioIsBadInput) {
+  fs::create_directories(cwd_ / "scenarios");
+  const CliResult r = Run({"run", "scenarios/"});
+  EXPECT_EQ(r.rc, 2) << r.out;
+  ExpectOneLine(r.err);
+  EXPECT_TRUE(Contains(r.err, "is a folder")) << r.err;
+  EXPECT_FALSE(fs::exists(cwd_ / "out"));
+}
+
+TEST_F(Cli, ASequenceAsAKeyIsOneLineAndExitTwoNotAnAbort) {
+  for (const std::string& yaml : {std::string("[a, b]: 1\n"), std::string("sim:\n  {a: 1}: 2\n"), std::string("~: 1\n")}) {
+    SCOPED_TRACE(yaml);
+    const CliResult r = Run({"run", dir_.Write("k.yaml", yaml)});
+    EXPECT_EQ(r.rc, 2);
+    ExpectOneLine(r.err);
+    EXPECT_TRUE(Contains(r.err, "a key must be a plain name")) << r.err;
+  }
+}
+
+TEST_F(Cli, AnEmptyScenarioFileRunsThePapersCase) {
+  const fs::path a = dir_.path() / "a", b = dir_.path() / "b";
+  ASSERT_EQ(Run({"run", dir_.Write("empty.yaml", "# nothing\n"), "--out", a.string()}).rc, 0);
+  ASSERT_EQ(Run({"run", "paper", "--out", b.string()}).rc, 0);
+  EXPECT_EQ(ReadFile(a / "trajectory.csv"), ReadFile(b / "trajectory.csv"));
+}
+
+TEST_F(Cli, WarningsArePrintedAndInTheSummary) {
+  const fs::path out = dir_.path() / "res";
+  const std::string yaml = dir_.Write("w.yaml", kShortYaml + "sensing:\n  gnss_position:\n    sigma_m: 0.5\n");
+  const CliResult r = Run({"run", yaml, "--out", out.string()});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(Contains(r.err, "warning: " + yaml + ":")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "sensing.gnss_position.sigma_m: has no effect with sensing.mode truth")) << r.err;
+  const json j = json::parse(ReadFile(out / "summary.json"));
+  ASSERT_TRUE(j["warnings"].is_array());
+  EXPECT_EQ(j["warnings"].size(), 1u);
+}
+
+TEST_F(Cli, ARunReplacesEveryEarlierOutputOfTheFolder) {
+  const fs::path out = dir_.path() / "res";
+  for (const char* stale : {"fig4_states.png", "fig5_inputs.svg", "tracking_errors.pdf", "report.html"}) {
+    dir_.Write(std::string("res/") + stale, "old");
+  }
+  dir_.Write("res/notes.txt", "mine");
+  ASSERT_EQ(Run({"run", dir_.Write("s.yaml", kShortYaml), "--out", out.string()}).rc, 0);
+  const auto after = Snapshot(out);
+  std::vector<std::string> names;
+  for (const auto& [name, bytes] : after) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"notes.txt", "summary.json", "trajectory.csv"}));
+}
+
+TEST_F(Cli, ResultsAppearTogetherOrNotAtAll) {
+  const std::string yaml = dir_.Write("s.yaml", kShortYaml);
+  // summary.json cannot be written (its temporary is a folder): exit 3, no trajectory.
+  const fs::path a = dir_.path() / "a";
+  fs::create_directories(a / "summary.json.partial");
+  const CliResult r = Run({"run", yaml, "--out", a.string()});
+  EXPECT_EQ(r.rc, 3) << r.err;
+  ExpectOneLine(r.err);
+  EXPECT_FALSE(fs::exists(a / "trajectory.csv"));
+  EXPECT_FALSE(fs::exists(a / "trajectory.csv.partial"));
+  // summary.json cannot be put in place (a folder is there): the new trajectory goes too.
+  const fs::path b = dir_.path() / "b";
+  dir_.Write("b/summary.json/keep", "x");
+  const CliResult q = Run({"run", yaml, "--out", b.string()});
+  EXPECT_EQ(q.rc, 3) << q.err;
+  ExpectOneLine(q.err);
+  EXPECT_FALSE(fs::exists(b / "trajectory.csv"));
+  EXPECT_FALSE(fs::exists(b / "trajectory.csv.partial"));
+  EXPECT_FALSE(fs::exists(b / "summary.json.partial"));
+}
+
+TEST_F(Cli, ASignalLeavesNoPartialFiles) {
+  // A long run, terminated while it writes its trajectory.
+  for (int sig : {SIGTERM, SIGINT}) {
+    SCOPED_TRACE(sig);
+    const fs::path out = dir_.path() / ("sig" + std::to_string(sig));
+    const std::string out_s = out.string();
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      execl(tl::testing::kBinary.c_str(), "tetherland", "run", "paper", "--out", out_s.c_str(), "--set",
+            "sim.duration_s=100000", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Until the trajectory's temporary exists, then the signal.
+    for (int i = 0; i < 500 && !fs::exists(out / "trajectory.csv.partial"); ++i) usleep(10000);
+    ASSERT_TRUE(fs::exists(out / "trajectory.csv.partial"));
+    usleep(100000);
+    kill(pid, sig);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << status;
+    EXPECT_TRUE(Snapshot(out).empty()) << Snapshot(out).size() << " files left";
+  }
+}
+
+TEST_F(Cli, AScenarioPathThatIsNotUtf8StillWritesValidJson) {
+  const fs::path out = dir_.path() / "res";
+  const std::string yaml = dir_.Write("bad\xff.yaml", kShortYaml);
+  const CliResult r = Run({"run", yaml, "--out", out.string()});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json j = json::parse(ReadFile(out / "summary.json"));
+  EXPECT_TRUE(Contains(j["scenario"].get<std::string>() + j["source"].get<std::string>(), "\\xFF")) << j.dump();
+}
+
+TEST_F(Cli, LinearizeRefusesAMeasuredScenarioWithItsReason) {
+  const CliResult r = Run({"linearize", "paper-measured"});
+  EXPECT_EQ(r.rc, 2);
+  ExpectOneLine(r.err);
+  EXPECT_TRUE(Contains(r.err, "sensing.mode") && Contains(r.err, "--set sensing.mode=truth")) << r.err;
+  EXPECT_EQ(Run({"linearize", "paper-measured", "--set", "sensing.mode=truth"}).rc, 0);
+}
+
+TEST_F(Cli, KeysListsEveryKeyWithItsUnit) {
+  const CliResult r = Run({"keys", "sensing.ahrs_euler"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "sensing.ahrs_euler.sigma_deg")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "in deg")) << r.out;
+  EXPECT_FALSE(Contains(r.out, "sensing.gnss_position")) << r.out;
+  const CliResult all = Run({"keys"});
+  EXPECT_GT(CountLines(all.out), 200);
+  const CliResult bad = Run({"keys", "sensing.gnss"});
+  EXPECT_EQ(bad.rc, 2);
+  ExpectOneLine(bad.err);
 }

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -229,12 +230,15 @@ TEST(LoadScenario, EveryContractKeyIsReadIntoTheScenario) {
 TEST(LoadScenario, EveryTableINameIsAHelicopterKey) {
   std::string yaml = "helicopter:\n";
   const auto& table = tl::HelicopterParamTable();
+  // Of two names of one member (tau_f and its alias tauf) the later in the table is
+  // written: giving both is an error (below).
   for (size_t i = 0; i < table.size(); ++i) {
-    yaml += "  " + std::string(table[i].name) + ": " + std::to_string(1.25 + 0.5 * i) + "\n";
+    bool later_alias = false;
+    for (size_t j = i + 1; j < table.size(); ++j) later_alias = later_alias || table[j].member == table[i].member;
+    if (!later_alias) yaml += "  " + std::string(table[i].name) + ": " + std::to_string(1.25 + 0.5 * i) + "\n";
   }
   const tl::Scenario s = tl::LoadScenarioText(yaml, kFile, "", "t");
   for (size_t i = 0; i < table.size(); ++i) {
-    // Aliases (two names of one member) are read in table order: the last one wins.
     size_t last = i;
     for (size_t j = i + 1; j < table.size(); ++j) {
       if (table[j].member == table[i].member) last = j;
@@ -330,7 +334,11 @@ TEST(BadScenario, NonNumberInsideA3List) {
 TEST(BadScenario, MapWhereAScalarGoes) {
   ExpectBad("sim:\n  dt_s: {a: 1}\n", 2, "sim.dt_s", "expected a number");
   ExpectBad("initial:\n  r_fb: [1]\n", 2, "initial.r_fb", "expected a number");
-  ExpectBad("controller:\n  hlc: [paper]\n", 2, "controller.hlc", "expected a string");
+  ExpectBad("controller:\n  hlc: [paper]\n", 2, "controller.hlc", "expected one of paper, transient_aware");
+}
+
+TEST(BadScenario, AnAliasAndItsNameTogether) {
+  ExpectBad("helicopter:\n  tau_f: 0.05\n  tauf: 0.06\n", 3, "helicopter.tauf", "not both");
 }
 
 TEST(BadScenario, ScalarWhereASectionGoes) {
@@ -566,9 +574,11 @@ TEST(Overrides, AreValidatedLikeTheFile) {
     ADD_FAILURE() << "no ConfigError";
     return "";
   };
-  ExpectMessage(error({"sim.dt=0.01"}), kFile, 0, "sim.dt", "unknown key");
-  ExpectMessage(error({"sim.duration_s=-2"}), kFile, 0, "sim.duration_s", "out of range");
-  ExpectMessage(error({"initial.position_m=[1, 2]"}), kFile, 0, "initial.position_m", "list of 3");
+  // An override's error names the --set argument, not a line of the file.
+  ExpectMessage(error({"sim.dt=0.01"}), "--set 'sim.dt=0.01'", 0, "sim.dt", "unknown key");
+  ExpectMessage(error({"sim.duration_s=-2"}), "--set 'sim.duration_s=-2'", 0, "sim.duration_s", "out of range");
+  ExpectMessage(error({"initial.position_m=[1, 2]"}), "--set 'initial.position_m=[1, 2]'", 0,
+                "initial.position_m", "list of 3");
   const std::string no_eq = error({"sim.duration_s"});
   EXPECT_TRUE(Contains(no_eq, "--set") && Contains(no_eq, "KEY=VALUE")) << no_eq;
   const std::string not_section = error({"sim.duration_s.x=1"});
@@ -656,5 +666,247 @@ TEST(BadScenario, SensingKeys) {
             "estimation.deck.initial_freq_hz", "num_modes = 2");
   ExpectBad("estimation:\n  deck:\n    num_modes: 4\n", 3, "estimation.deck.num_modes", "out of range");
   ExpectBad("estimation:\n  heli:\n    tau_s: 1\n", 3, "estimation.heli.tau_s", "unknown key");
-  ExpectBad("estimation:\n  deck:\n    min_freq_hz: 0.5\n    max_freq_hz: 0.1\n", 0, "estimation", "freq");
+  ExpectBad("estimation:\n  deck:\n    min_freq_hz: 0.5\n    max_freq_hz: 0.1\n", 4, "estimation.deck.max_freq_hz",
+            "must be below");
+}
+
+// ---------------------------------------------------------------- issue 9: hardening
+// Each case failed before the hardening (an abort, a wrong key, several lines, or a run of
+// something other than what was written).
+
+namespace {
+
+// The scenario of overrides on a small truth-mode base, or the error's message.
+std::string SetError(const std::vector<std::string>& sets, const std::string& yaml = "") {
+  try {
+    tl::LoadScenarioText(yaml, kFile, "", "t", sets);
+  } catch (const tl::ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return "";
+}
+
+}  // namespace
+
+TEST(Hardening, NonScalarKeysAreRefusedNotAborted) {
+  ExpectBad("[a, b]: 1\n", 1, "", "a key must be a plain name");
+  ExpectBad("sim:\n  {a: 1}: 2\n", 2, "sim", "a key must be a plain name");
+  ExpectBad("~: 1\n", 1, "", "a key must be a plain name");
+  ExpectBad("controller:\n  llc:\n    [kp]: 1\n", 3, "controller.llc", "a key must be a plain name");
+}
+
+TEST(Hardening, AFolderIsNotAScenario) {
+  TempDir dir;
+  dir.Write("sub/x.txt", "");
+  try {
+    tl::LoadScenario((dir.path() / "sub").string());
+    ADD_FAILURE() << "a folder loaded";
+  } catch (const tl::ConfigError& e) {
+    EXPECT_TRUE(Contains(e.what(), "is a folder")) << e.what();
+  }
+}
+
+TEST(Hardening, InvalidUtf8IsRefusedInStringsAndEscapedInThePath) {
+  ExpectBad("name: a\xff\n", 1, "name", "not valid UTF-8");
+  ExpectBad("description: \xc3\x28\n", 1, "description", "not valid UTF-8");
+  // A file whose name is not UTF-8 loads; its name and source are made printable.
+  TempDir dir;
+  const std::string path = dir.Write("bad\xff.yaml", "sim:\n  duration_s: 1\n");
+  const tl::Scenario s = tl::LoadScenario(path);
+  EXPECT_TRUE(tl::IsValidUtf8(s.name)) << s.name;
+  EXPECT_TRUE(tl::IsValidUtf8(s.source)) << s.source;
+  EXPECT_TRUE(Contains(s.name, "\\xFF")) << s.name;
+  EXPECT_TRUE(tl::IsValidUtf8("plain \xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81"));
+  for (const char* bad : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x82", "\x80"}) {
+    EXPECT_FALSE(tl::IsValidUtf8(bad)) << tl::Quoted(bad);
+  }
+}
+
+TEST(Hardening, EchoedValuesAreQuotedEscapedAndTruncated) {
+  // A quoted value holding newlines, where a number goes.
+  const std::string msg = LoadError("sim:\n  dt_s: \"1\\n2\\n3\"\n");
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  EXPECT_TRUE(Contains(msg, "'1\\n2\\n3'")) << msg;
+  // A huge binary value is cut to a bounded length.
+  std::string big(100000, 'x');
+  big[10] = '\x01';
+  const std::string huge = SetError({"sim.dt_s=" + big});
+  EXPECT_LT(huge.size(), 400u) << huge.size();
+  EXPECT_TRUE(Contains(huge, "\\x01")) << huge;
+  // A key with a newline in it (a YAML block key).
+  const std::string key = LoadError("? |\n  a\n  b\n: 1\n");
+  EXPECT_EQ(key.find('\n'), std::string::npos) << key;
+}
+
+TEST(Hardening, MalformedOrAmbiguousYamlIsRefused) {
+  // An unclosed quote would swallow the rest of the file.
+  ExpectBad("name: \"abc\nsim:\n  duration_s: 1\n", 1, "", "never closed");
+  ExpectBad("sim:\n  duration_s: 2\ndescription: 'it is\n", 3, "", "never closed");
+  // One document only.
+  ExpectBad("sim:\n  duration_s: 2\n---\nsim:\n  duration_s: 3\n", 0, "", "second YAML document");
+  // A document end marker alone is fine.
+  EXPECT_NO_THROW(tl::LoadScenarioText("sim:\n  duration_s: 2\n...\n", kFile, "", "t"));
+  // Typing: a string is a string in the file and in --set alike.
+  ExpectBad("sim:\n  duration_s: !!str 1\n", 2, "sim.duration_s", "expected a number");
+  ExpectBad("sim:\n  duration_s: '1'\n", 2, "sim.duration_s", "expected a number");
+  EXPECT_TRUE(Contains(SetError({"sim.duration_s='1'"}), "expected a number"));
+  EXPECT_TRUE(Contains(SetError({"sim.duration_s=!!str 1"}), "expected a number"));
+  EXPECT_TRUE(Contains(SetError({"sim.duration_s=\"1"}), "never closed"));
+  EXPECT_TRUE(Contains(SetError({"sim.duration_s=1\n---\n2"}), "more than one YAML document"));
+  EXPECT_TRUE(Contains(SetError({"sensing.ideal='true'"}), "expected true or false"));
+  // Explicit numeric tags are numbers.
+  EXPECT_DOUBLE_EQ(tl::LoadScenarioText("sim:\n  duration_s: !!float 2\n", kFile, "", "t").sim.duration_s, 2.0);
+  EXPECT_DOUBLE_EQ(tl::LoadScenarioText("", kFile, "", "t", {"sim.duration_s=!!int 4"}).sim.duration_s, 4.0);
+}
+
+TEST(Hardening, HugeAndTinyPeriodsAreRefusedByRangeNamingTheKey) {
+  const std::string rate = SetError({"sensing.mode=measured", "sensing.gnss_position.rate_hz=2.3e-8"});
+  EXPECT_TRUE(NamesKey(rate, "sensing.gnss_position.rate_hz")) << rate;
+  EXPECT_TRUE(Contains(rate, "more than")) << rate;
+  const std::string win = SetError({"sensing.cable_angles_deck.dropout_windows_s=[[0, 1e300]]"});
+  EXPECT_TRUE(NamesKey(win, "sensing.cable_angles_deck.dropout_windows_s[0]")) << win;
+  EXPECT_TRUE(Contains(win, "out of range")) << win;
+  const std::string dur = SetError({"sim.duration_s=1e300"});
+  EXPECT_TRUE(NamesKey(dur, "sim.duration_s") && Contains(dur, "out of range")) << dur;
+  const std::string out = SetError({"output.rate_hz=1e-300"});
+  EXPECT_TRUE(NamesKey(out, "output.rate_hz") && Contains(out, "more than")) << out;
+  const std::string hlc = SetError({"controller.dt_hlc_s=1e300"});
+  EXPECT_TRUE(NamesKey(hlc, "controller.dt_hlc_s") && Contains(hlc, "out of range")) << hlc;
+  const std::string noise = SetError({"sensing.mode=measured", "sensing.noise_scale=1e300"});
+  EXPECT_TRUE(NamesKey(noise, "sensing.noise_scale") && Contains(noise, "out of range")) << noise;
+}
+
+TEST(Hardening, DerivedChecksNameTheUsersKey) {
+  // A step longer than the default output period blames sim.dt_s, not output.rate_hz.
+  const std::string out = SetError({"sim.dt_s=0.25"});
+  EXPECT_TRUE(Contains(out, "--set 'sim.dt_s=0.25': sim.dt_s: makes the default")) << out;
+  // With every period fitting, a truth run at dt 0.25 loads: the estimator's time
+  // constant only matters on a measured run ...
+  const std::vector<std::string> fit = {"sim.dt_s=0.25", "controller.dt_llc_s=0.25", "controller.dt_hlc_s=0.25",
+                                        "output.rate_hz=4"};
+  EXPECT_NO_THROW(tl::LoadScenarioText("", kFile, "", "t", fit));
+  // ... where it is named with the key that broke it.
+  std::vector<std::string> measured = fit;
+  measured.push_back("sensing.mode=measured");
+  const std::string tau = SetError(measured);
+  EXPECT_TRUE(Contains(tau, "sim.dt_s: makes the default estimation.heli.attitude_tau_s invalid")) << tau;
+  // The autopilot's model, inherited or its own.
+  const std::string own = SetError({"controller.model.Xa=0"});
+  EXPECT_TRUE(Contains(own, "--set 'controller.model.Xa=0': controller.model.Xa: must be non-zero")) << own;
+  ExpectBad("helicopter:\n  Zcol: 0\n", 2, "helicopter.Zcol", "must be non-zero");
+  // An open-loop run has no controller to invert.
+  TempDir dir;
+  dir.Write("u.csv", std::string(kCsvHeader) + "0,0,0,-0.9,0,0\n");
+  EXPECT_NO_THROW(tl::LoadScenarioText("helicopter:\n  Xa: 0\nopen_loop:\n  inputs_csv: u.csv\n", kFile,
+                                       dir.path().string(), "t"));
+}
+
+TEST(Hardening, NumbersInMessagesAreExact) {
+  const std::string seed = SetError({"seed=3000000000"});
+  EXPECT_TRUE(Contains(seed, "in [0, 2147483647]")) << seed;
+  EXPECT_TRUE(Contains(SetError({"sim.duration_s=20.01"}), "period 20.01 s is not a whole multiple of sim.dt_s = 0.02 s"));
+}
+
+TEST(Hardening, UnknownKeysSuggestTheClosestAndListTheValidOnes) {
+  const std::string msg = LoadError("sim:\n  dt: 0.01\n");
+  EXPECT_TRUE(Contains(msg, "did you mean sim.dt_s?")) << msg;
+  EXPECT_TRUE(Contains(msg, "Valid keys in sim: dt_s, duration_s")) << msg;
+  const std::string top = LoadError("sensnig:\n  mode: measured\n");
+  EXPECT_TRUE(Contains(top, "did you mean sensing?")) << top;
+  const std::string far = LoadError("zzzzzzzz: 1\n");
+  EXPECT_FALSE(Contains(far, "did you mean")) << far;
+  EXPECT_TRUE(Contains(far, "Valid keys at the top: name")) << far;
+}
+
+TEST(Hardening, AnEmptyScenarioIsThePapersCase) {
+  const tl::Scenario empty = tl::LoadScenarioText("", kFile, "", "e");
+  const tl::Scenario paper = tl::LoadScenario("paper");
+  EXPECT_EQ(empty.steps, paper.steps);
+  EXPECT_EQ(empty.llc_every, paper.llc_every);
+  EXPECT_EQ(empty.hlc_every, paper.hlc_every);
+  EXPECT_DOUBLE_EQ(empty.sim.dt_s, paper.sim.dt_s);
+  EXPECT_EQ(empty.controller.hlc.kp_att_per_s2, paper.controller.hlc.kp_att_per_s2);
+  EXPECT_EQ(empty.controller.hlc.kd_att_per_s, paper.controller.hlc.kd_att_per_s);
+  EXPECT_DOUBLE_EQ(empty.controller.hlc.weight_tension, paper.controller.hlc.weight_tension);
+  EXPECT_EQ(empty.controller.hlc.formulation, paper.controller.hlc.formulation);
+  EXPECT_EQ(empty.ship.kind, paper.ship.kind);
+  EXPECT_TRUE(empty.warnings.empty());
+}
+
+TEST(Hardening, SettingsWithNoEffectAreRefusedOrWarned) {
+  ExpectBad("ship:\n  kind: multisine\n", 2, "ship.kind", "no components");
+  ExpectBad("ship:\n  kind: multisine\n  multisine:\n    roll:\n      - {amp: 5, freq_hz: 0.1}\n", 5,
+            "ship.multisine.roll[0].amp", "out of range");
+  const auto warnings = [](const std::string& yaml, const std::vector<std::string>& sets = {}) {
+    return tl::LoadScenarioText(yaml, kFile, "", "t", sets).warnings;
+  };
+  const auto has = [](const std::vector<std::string>& w, const std::string& what) {
+    for (const std::string& l : w) {
+      if (Contains(l, what) && l.find('\n') == std::string::npos) return true;
+    }
+    return false;
+  };
+  auto w = warnings("sensing:\n  gnss_position:\n    sigma_m: 0.5\n");
+  EXPECT_TRUE(has(w, "scen.yaml:3: sensing.gnss_position.sigma_m: has no effect with sensing.mode truth")) << w.size();
+  w = warnings("", {"estimation.deck.num_modes=2", "estimation.deck.initial_freq_hz=[0.4, 0.8]"});
+  EXPECT_TRUE(has(w, "--set 'estimation.deck.num_modes=2': estimation.deck.num_modes: has no effect"));
+  w = warnings("controller:\n  dt_hlc_s: 30\n");
+  EXPECT_TRUE(has(w, "controller.dt_hlc_s: 30 s is longer than sim.duration_s = 20 s"));
+  w = warnings("controller:\n  xy_hold:\n    kp_per_s2: 1\n");
+  EXPECT_TRUE(has(w, "scen.yaml:3: controller.xy_hold.kp_per_s2: has no effect: the x/y hold is off"));
+  w = warnings("metrics:\n  settle_s: 25\n");
+  EXPECT_TRUE(has(w, "metrics.settle_s: is not before the end of the run"));
+  for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {
+    EXPECT_TRUE(tl::LoadScenario(b.name).warnings.empty()) << b.name;
+  }
+}
+
+TEST(Keys, EveryKeyIsDeclaredOnceWithAUnitRuleAndLoads) {
+  const tl::KeyCatalog keys = tl::DescribeScenarioKeys();
+  EXPECT_GT(keys.size(), 200u);
+  std::set<std::string> seen;
+  for (const tl::KeyInfo& k : keys) {
+    EXPECT_TRUE(seen.insert(k.path).second) << "declared twice: " << k.path;
+    EXPECT_FALSE(k.meaning.empty()) << k.path;
+    // The unit rule: a suffix names the unit, and the unit column agrees with it.
+    for (const auto& [suffix, unit] : {std::pair{"_s", "s"}, std::pair{"_m", "m"}, std::pair{"_deg", "deg"},
+                                       std::pair{"_hz", "Hz"}, std::pair{"_N", "N"}, std::pair{"_rad", "rad"}}) {
+      if (k.path.ends_with(suffix) && !k.path.ends_with("_per_sqrt_s") && !k.path.ends_with("_per_s")) {
+        EXPECT_EQ(k.unit, unit) << k.path;
+      }
+    }
+    for (const auto& [suffix, unit] : {std::pair{"_per_s", "1/s"}, std::pair{"_per_s2", "1/s^2"}}) {
+      if (k.path.ends_with(suffix)) EXPECT_EQ(k.unit, unit) << k.path;
+    }
+    // Every key is known to the reader: setting it never says "unknown key".
+    if (k.kind == "number" || k.kind == "integer" || k.kind == "true|false" || k.kind == "choice" ||
+        k.kind == "3 numbers") {
+      if (k.path.find("[]") != std::string::npos) continue;  // inside a list item
+      std::string value = k.fallback;
+      if (k.kind == "choice") value = value.substr(0, value.find(','));
+      try {
+        tl::LoadScenarioText("", kFile, "", "t", {k.path + "=" + value});
+      } catch (const tl::ConfigError& e) {
+        EXPECT_FALSE(Contains(e.what(), "unknown key")) << e.what();
+      }
+    }
+  }
+  for (const char* must : {"sensing.gnss_position.sigma_m", "sensing.ahrs_euler.bias_walk_deg_per_sqrt_s",
+                           "sensing.ship_heading.dropout_windows_s", "helicopter.Lb", "controller.model.Ma",
+                           "ship.multisine.roll[].amp", "estimation.deck.initial_freq_hz"}) {
+    EXPECT_TRUE(seen.count(must)) << must;
+  }
+}
+
+TEST(Keys, DocsKeysMdIsTheCatalog) {
+  // docs/keys.md holds the generated table between its markers: `tetherland keys
+  // --markdown` writes it. A key added, removed or changed without it fails here.
+  const std::string doc = ReadFile(fs::path(TL_SOURCE_DIR) / "docs" / "keys.md");
+  const std::string begin = "<!-- keys:begin -->\n", end = "<!-- keys:end -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), tl::KeyCatalogMarkdown(tl::DescribeScenarioKeys()))
+      << "docs/keys.md is out of date: regenerate it with build/tetherland keys --markdown";
 }

@@ -2,17 +2,28 @@
 //   tetherland run [SCENARIO] [--out DIR] [--set KEY=VALUE ...]
 //                                           run a built-in scenario or a YAML file
 //   tetherland scenarios [--show NAME]      list the built-ins, or print one's YAML
+//   tetherland keys [PREFIX] [--markdown]   every scenario key: kind, unit, default, range
 //   tetherland linearize [SCENARIO] [--set KEY=VALUE ...]
 //                                           closed-loop eigenvalues about hover
 //   tetherland plot DIR [--format png|svg|pdf]  the paper's figures from a run's output
 //   tetherland report DIR                   one self-contained HTML page: 3D replay, plots
-// Exit status: 0 when the run was carried out (its status, ok or diverged, is in
-// summary.json), 2 on bad input (one line on stderr naming the file, key or line).
+// Exit status (README, "Exit status"): 0 the command was carried out (a run's outcome, ok
+// or diverged, is in summary.json); 2 bad input, one line on stderr naming the file, key
+// or line, and the output folder as it was; 3 the results could not be written (nothing
+// partial is left); 4 an internal error (a bug: one line, never an abort); 128 + N when
+// killed by signal N (temporary files are removed first).
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <exception>
 #include <filesystem>
-#include <iostream>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -29,17 +40,65 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kExitBadInput = 2;
+constexpr int kExitOutput = 3;
+constexpr int kExitInternal = 4;
+
+// A message as one line: newlines and carriage returns escaped.
+std::string OneLine(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+  return out;
+}
+
+int Fail(int code, const std::string& what) {
+  std::fprintf(stderr, "error: %s\n", OneLine(what).c_str());
+  return code;
+}
+
+// Files a signal handler removes: the temporaries of the results being written, and the
+// trajectory while its summary is not in place yet. Fixed storage: the handler may only
+// call async-signal-safe functions (unlink, signal, raise).
+namespace cleanup {
+constexpr int kMax = 4;
+constexpr size_t kLen = 4096;
+char g_paths[kMax][kLen];
+volatile sig_atomic_t g_count = 0;
+
+void Add(const std::string& path) {
+  if (g_count >= kMax || path.size() >= kLen) return;
+  std::memcpy(g_paths[g_count], path.c_str(), path.size() + 1);
+  g_count = g_count + 1;
+}
+void Clear() { g_count = 0; }
+
+extern "C" void OnSignal(int sig) {
+  for (int i = 0; i < g_count; ++i) ::unlink(g_paths[i]);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void Install() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) ::signal(sig, OnSignal);
+}
+}  // namespace cleanup
 
 // Default output folder of a scenario argument: out/<built-in name or file stem>.
 std::string DefaultOutDir(const std::string& scenario_arg) {
   return (fs::path("out") / fs::path(scenario_arg).stem()).string();
 }
 
-// Removes results of an earlier run, so a failed run leaves nothing that looks complete.
-void RemoveStaleResults(const std::string& dir) {
+// What an earlier run left in a folder: its results, figures and report. A run that
+// starts replaces all of them, so nothing in the folder is older than its results.
+void RemoveEarlierOutputs(const fs::path& dir) {
   std::error_code ec;
-  fs::remove(fs::path(dir) / "summary.json", ec);
-  fs::remove(fs::path(dir) / "trajectory.csv", ec);
+  for (const char* name : {"summary.json", "trajectory.csv", "report.html"}) fs::remove(dir / name, ec);
+  for (const char* stem : {"fig4_states", "fig5_inputs", "tracking_errors"}) {
+    for (const char* ext : {".png", ".svg", ".pdf"}) fs::remove(dir / (std::string(stem) + ext), ec);
+  }
+}
+
+void PrintWarnings(const tl::Scenario& s) {
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", OneLine(w).c_str());
 }
 
 void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string& dir) {
@@ -68,59 +127,134 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());
 }
 
+// Writes text to path (a temporary of the caller's); false on an I/O error.
+bool WriteFile(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return false;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  return std::fclose(f) == 0 && ok;
+}
+
 int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<std::string>& sets) {
-  // The same folder on the error path and the success path: out/<name or file stem>.
+  // 1. Everything is validated before the output folder is touched.
   if (out_dir.empty()) out_dir = DefaultOutDir(scenario_arg);
   tl::Scenario s;
   try {
     s = tl::LoadScenario(scenario_arg, sets);
   } catch (const tl::ConfigError& e) {
-    RemoveStaleResults(out_dir);
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
+    return Fail(kExitBadInput, e.what());
   }
+  PrintWarnings(s);
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  RemoveStaleResults(out_dir);
-  if (ec) {
-    std::fprintf(stderr, "error: %s: cannot create output folder: %s\n", out_dir.c_str(), ec.message().c_str());
-    return kExitBadInput;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+    return Fail(kExitBadInput, "--out " + out_dir + ": exists and is not a folder");
   }
+  fs::create_directories(out_dir, ec);
+  if (ec) return Fail(kExitBadInput, "--out " + out_dir + ": cannot create the folder: " + ec.message());
+
+  // 2. The run, into temporaries that a signal or any failure removes.
+  const fs::path dir(out_dir);
+  const std::string summary_tmp = (dir / "summary.json.partial").string();
+  const std::string summary_path = (dir / "summary.json").string();
+  cleanup::Add((dir / "trajectory.csv.partial").string());
+  cleanup::Add(summary_tmp);
+  cleanup::Install();
+  const auto discard = [&] {
+    std::error_code e;
+    fs::remove(dir / "trajectory.csv.partial", e);
+    fs::remove(summary_tmp, e);
+    cleanup::Clear();
+  };
+  std::optional<tl::CsvTrajectoryWriter> writer;
   try {
-    tl::CsvTrajectoryWriter csv(out_dir);
+    writer.emplace(out_dir);
+  } catch (const std::exception& e) {
+    discard();
+    return Fail(kExitOutput, e.what());
+  }
+  tl::CsvTrajectoryWriter& csv = *writer;
+  try {
     tl::RunResult r = tl::Simulate(s, &csv);
     const auto t0 = std::chrono::steady_clock::now();
-    if (!csv.Commit()) throw std::runtime_error(out_dir + "/trajectory.csv: write failed");
-    r.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!tl::WriteFileAtomically(out_dir + "/summary.json", tl::SummaryJson(s, r))) {
-      throw std::runtime_error(out_dir + "/summary.json: write failed");
+    if (!csv.Close()) {
+      discard();
+      return Fail(kExitOutput, csv.final_path() + ": write failed (is the disk full?)");
     }
+    r.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!WriteFile(summary_tmp, tl::SummaryJson(s, r))) {
+      discard();
+      return Fail(kExitOutput, summary_path + ": write failed: " + std::strerror(errno));
+    }
+    // 3. Commit: the earlier run's outputs go, then both results appear; if the second
+    // cannot, the first goes too (and the signal handler removes it meanwhile).
+    RemoveEarlierOutputs(dir);
+    cleanup::Add(csv.final_path());
+    if (std::rename(csv.tmp_path().c_str(), csv.final_path().c_str()) != 0 ||
+        std::rename(summary_tmp.c_str(), summary_path.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      fs::remove(csv.final_path(), ec);
+      discard();
+      return Fail(kExitOutput, out_dir + ": cannot put the results in place: " + why);
+    }
+    cleanup::Clear();
     PrintHuman(s, r, out_dir);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
+    writer.reset();
+    discard();
+    return Fail(kExitInternal, std::string("internal error: ") + e.what());
   }
   return 0;
 }
 
 // Prints the closed-loop eigenvalues about hover (see tl::LinearizeClosedLoop).
 int Linearize(const std::string& scenario_arg, const std::vector<std::string>& sets) {
+  tl::Scenario s;
   try {
-    const tl::Linearization lin = tl::LinearizeClosedLoop(tl::LoadScenario(scenario_arg, sets));
-    std::printf("closed loop about hover, static level deck, period %.3g s (fixed-point drift %.2g)\n",
-                lin.period_s, lin.drift);
-    std::printf("%12s %12s %10s %10s  %s\n", "Re(s) 1/s", "Im(s) rad/s", "|s| rad/s", "damping", "dominant states");
-    for (const tl::ClosedLoopMode& m : lin.modes) {
-      const double mag = std::abs(m.s);
-      std::printf("%12.4f %12.4f %10.4f %10.3f  %s\n", m.s.real(), m.s.imag(), mag,
-                  mag > 0 ? -m.s.real() / mag : 0.0, m.dominant.c_str());
-    }
+    s = tl::LoadScenario(scenario_arg, sets);
   } catch (const tl::ConfigError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    return Fail(kExitBadInput, e.what());
+  }
+  // It linearises the loop on the true state; say so rather than linearise something else.
+  if (s.sensing.mode == tl::SensingMode::kMeasured) {
+    return Fail(kExitBadInput, s.source + ": sensing.mode: measured: linearize works on the loop on the true "
+                               "state about hover (the navigator's filters are not in it); add --set sensing.mode=truth");
+  }
+  if (!s.open_loop.empty()) {
+    return Fail(kExitBadInput, s.source + ": open_loop.inputs_csv: an open-loop run has no closed loop to linearise");
+  }
+  PrintWarnings(s);
+  const tl::Linearization lin = tl::LinearizeClosedLoop(s);
+  std::printf("closed loop about hover, static level deck, period %.3g s (fixed-point drift %.2g)\n",
+              lin.period_s, lin.drift);
+  std::printf("%12s %12s %10s %10s  %s\n", "Re(s) 1/s", "Im(s) rad/s", "|s| rad/s", "damping", "dominant states");
+  for (const tl::ClosedLoopMode& m : lin.modes) {
+    const double mag = std::abs(m.s);
+    std::printf("%12.4f %12.4f %10.4f %10.3f  %s\n", m.s.real(), m.s.imag(), mag,
+                mag > 0 ? -m.s.real() / mag : 0.0, m.dominant.c_str());
+  }
+  return 0;
+}
+
+// Prints the scenario keys under prefix (all with ""), as a table or as Markdown.
+int Keys(const std::string& prefix, bool markdown) {
+  tl::KeyCatalog keys;
+  for (const tl::KeyInfo& k : tl::DescribeScenarioKeys()) {
+    if (prefix.empty() || k.path == prefix || k.path.starts_with(prefix + ".") ||
+        (prefix.back() == '.' && k.path.starts_with(prefix)) || k.path.starts_with(prefix + "[")) {
+      keys.push_back(k);
+    }
+  }
+  if (keys.empty()) return Fail(kExitBadInput, "keys: no scenario key is " + tl::Quoted(prefix) + " or under it");
+  if (markdown) {
+    std::fputs(tl::KeyCatalogMarkdown(keys).c_str(), stdout);
+    return 0;
+  }
+  size_t w = 0;
+  for (const tl::KeyInfo& k : keys) w = std::max(w, k.path.size());
+  for (const tl::KeyInfo& k : keys) {
+    std::printf("%-*s  %s%s%s, default %s; %s%s%s\n", static_cast<int>(w), k.path.c_str(), k.kind.c_str(),
+                k.unit.empty() || k.unit == "1" ? "" : " in ", k.unit == "1" ? "" : k.unit.c_str(), k.fallback.c_str(), k.meaning.c_str(),
+                k.range.empty() ? "" : "; accepted: ", k.range.c_str());
   }
   return 0;
 }
@@ -128,17 +262,13 @@ int Linearize(const std::string& scenario_arg, const std::vector<std::string>& s
 // Writes the figures of the run in dir into dir (see tl::WriteFigures).
 int Plot(const std::string& dir, const std::string& format_name) {
   const std::optional<tl::FigureFormat> format = tl::ParseFigureFormat(format_name);
-  if (!format) {
-    std::fprintf(stderr, "error: --format: '%s' is not png, svg or pdf\n", format_name.c_str());
-    return kExitBadInput;
-  }
+  if (!format) return Fail(kExitBadInput, "--format: " + tl::Quoted(format_name) + " is not png, svg or pdf");
   try {
     for (const std::string& path : tl::WriteFigures(tl::LoadRun(dir), dir, *format)) {
       std::printf("wrote %s\n", path.c_str());
     }
   } catch (const tl::AnalysisError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
+    return Fail(kExitBadInput, e.what());
   }
   return 0;
 }
@@ -148,21 +278,15 @@ int Report(const std::string& dir) {
   try {
     const std::string html = tl::ReportHtml(tl::ReportDataJson({tl::LoadRun(dir)}));
     const std::string path = (fs::path(dir) / "report.html").string();
-    if (!tl::WriteFileAtomically(path, html)) {
-      std::fprintf(stderr, "error: %s: cannot write\n", path.c_str());
-      return kExitBadInput;
-    }
+    if (!tl::WriteFileAtomically(path, html)) return Fail(kExitOutput, path + ": cannot write");
     std::printf("wrote %s (%.2f MB)\n", path.c_str(), static_cast<double>(html.size()) / 1e6);
   } catch (const tl::AnalysisError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
+    return Fail(kExitBadInput, e.what());
   }
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   CLI::App app{"tetherland: tethered helicopter landing on a moving deck (simulator and autopilot)"};
   app.require_subcommand(1);
 
@@ -184,6 +308,12 @@ int main(int argc, char** argv) {
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
   list->add_option("--show", show, "print the YAML of one built-in scenario");
 
+  std::string keys_prefix;
+  bool keys_markdown = false;
+  CLI::App* keys = app.add_subcommand("keys", "Every scenario key: kind, unit, default, accepted values, meaning");
+  keys->add_option("prefix", keys_prefix, "only the keys under this dotted prefix (e.g. sensing.gnss_position)");
+  keys->add_flag("--markdown", keys_markdown, "as the Markdown table of docs/keys.md");
+
   std::string plot_dir, plot_format = "png";
   CLI::App* plot = app.add_subcommand("plot", "Draw the paper's figures from a run's output folder");
   plot->add_option("dir", plot_dir, "a run's output folder (trajectory.csv, summary.json)")->required();
@@ -201,12 +331,13 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, like every other bad input.
-    std::fprintf(stderr, "error: %s (see tetherland --help)\n", e.what());
-    return kExitBadInput;
+    return Fail(kExitBadInput, std::string(e.what()) + " (see tetherland --help)");
   }
 
   if (*list) {
+    std::string names;
     for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {
+      names += (names.empty() ? "" : ", ") + b.name;
       if (show.empty()) {
         std::printf("%-16s%s\n", b.name.c_str(), tl::LoadScenario(b.name).description.c_str());
       } else if (b.name == show) {
@@ -215,13 +346,36 @@ int main(int argc, char** argv) {
       }
     }
     if (!show.empty()) {
-      std::fprintf(stderr, "error: --show: '%s' is not a built-in scenario\n", show.c_str());
-      return kExitBadInput;
+      return Fail(kExitBadInput, "--show: " + tl::Quoted(show) + " is not a built-in scenario (" + names + ")");
     }
     return 0;
   }
+  if (*keys) return Keys(keys_prefix, keys_markdown);
   if (*lin) return Linearize(lin_scenario, lin_sets);
   if (*plot) return Plot(plot_dir, plot_format);
   if (*report) return Report(report_dir);
   return Run(scenario, out_dir, sets);
+}
+
+// An exception escaping where none may (a noexcept path): one line, never an abort.
+[[noreturn]] void OnTerminate() {
+  static const char kMsg[] = "error: internal error: terminate called (an exception where none may be)\n";
+  [[maybe_unused]] const ssize_t n = ::write(2, kMsg, sizeof kMsg - 1);
+  for (int i = 0; i < cleanup::g_count; ++i) ::unlink(cleanup::g_paths[i]);
+  ::_exit(kExitInternal);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::set_terminate(OnTerminate);
+  try {
+    return Main(argc, argv);
+  } catch (const tl::ConfigError& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const std::exception& e) {
+    return Fail(kExitInternal, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return Fail(kExitInternal, "internal error: an unknown exception");
+  }
 }

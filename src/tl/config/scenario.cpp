@@ -1,77 +1,119 @@
+// The scenario loader. Each reader call below is the one declaration of its key (see
+// yaml_reader.h): it reads and validates the key, and describes it for `tetherland keys`
+// and docs/keys.md. Checks between keys name the key the user wrote.
 #include "tl/config/scenario.h"
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "tl/config/builtin_scenarios.h"
+#include "tl/control/hlc.h"
+#include "tl/control/llc.h"
 
 namespace tl {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr double kRadpsPerHz = 2.0 * std::numbers::pi;
+constexpr double kMaxDurationS = 1e7;      // about 116 days of simulated time
+constexpr double kMaxWindowS = 1e9;        // dropout windows
+constexpr double kMaxRateHz = 1e6;
+constexpr double kMaxPeriodS = 1e7;        // controller periods
+// A top-level key no scenario has: if it is missing after the text, something (an
+// unclosed quote) swallowed the end of the file.
+constexpr const char* kSentinel = "tl_end_of_file_sentinel_7f3a9c";
 
-// Ticks of dt_s in period_s; the period must be a whole multiple (>= min_ticks) of dt_s.
+// "sim.dt_s = 0.02 s" for messages.
+std::string Is(const std::string& key, double v, const char* unit) {
+  return key + " = " + NumberText(v) + (unit[0] ? " " : "") + unit;
+}
+
+// Fails at key when the user wrote it, else at the user's key `cause` that made the
+// default invalid (e.g. sim.dt_s for a default rate), saying so.
+[[noreturn]] void FailDerived(const YamlSection& sec, const char* key, const YamlSection& cause_sec,
+                              const char* cause, const std::string& what) {
+  const YamlContext& ctx = sec.context();
+  if (ctx.given.count(sec.KeyPath(key)) || !ctx.given.count(cause_sec.KeyPath(cause))) {
+    sec.FailAtKey(key, what);
+  }
+  cause_sec.FailAtKey(cause, "makes the default " + sec.KeyPath(key) + " invalid: " + what);
+}
+
+// Ticks of dt_s in period_s: a whole multiple of dt_s, in [min_ticks, max_ticks].
 long long TicksOf(const YamlSection& sec, const char* key, double period_s, double dt_s,
-                  long long min_ticks = 1) {
+                  long long min_ticks, long long max_ticks, const YamlSection& sim) {
   const double n = period_s / dt_s;
   const double r = std::round(n);
+  const std::string what = (min_ticks > 0 ? "period " : "time ") + NumberText(period_s) + " s";
+  if (!(r <= static_cast<double>(max_ticks))) {
+    FailDerived(sec, key, sim, "dt_s", what + " is more than " + NumberText(static_cast<double>(max_ticks)) +
+                                           " steps of " + Is("sim.dt_s", dt_s, "s"));
+  }
   if (r < static_cast<double>(min_ticks) || std::abs(n - r) > 1e-9 * std::max(1.0, r)) {
-    std::ostringstream s;
-    s << (min_ticks > 0 ? "period " : "time ") << period_s
-      << " s is not a whole multiple of sim.dt_s = " << dt_s << " s";
-    if (min_ticks > 1) s << " of at least " << min_ticks << " steps";
-    sec.FailAtKey(key, s.str());
+    std::string s = what + " is not a whole multiple of " + Is("sim.dt_s", dt_s, "s");
+    if (min_ticks > 1) s += " of at least " + std::to_string(min_ticks) + " steps";
+    FailDerived(sec, key, sim, "dt_s", s);
   }
   return static_cast<long long>(r);
 }
 
+// Sample period and latency of one channel in seconds, as the defaults give them.
+struct ChannelTiming {
+  double period_s, latency_s;
+};
+
 // Keys of one sensor: timing, dropout and, in the sensor's unit u (values converted to SI
-// by to_si), sigma_u, bias_u, bias_walk_u_per_sqrt_s, quantum_u.
+// by to_si), sigma_u, bias_u, bias_walk_u_per_sqrt_s, quantum_u. `what` names the
+// measured quantity in the key descriptions.
 template <int N>
-void ReadSensor(YamlSection sec, const std::string& u, double to_si, double dt_s,
-                SensorChannelParams<N>* p) {
-  double rate_hz = 1.0 / p->sample_dt_s(), latency_s = p->latency_ticks * dt_s;
-  sec.Number("rate_hz", &rate_hz, Range::Positive());
-  if (sec.Has("rate_hz")) p->every_ticks = static_cast<int>(TicksOf(sec, "rate_hz", 1.0 / rate_hz, dt_s));
-  sec.Number("latency_s", &latency_s, Range::NonNegative());
+void ReadSensor(YamlSection sec, const std::string& u, double to_si, double dt_s, const YamlSection& sim,
+                const std::string& what, ChannelTiming timing, SensorChannelParams<N>* p) {
+  double rate_hz = 1.0 / timing.period_s, latency_s = timing.latency_s;
+  sec.Number("rate_hz", &rate_hz, Range::PositiveUpTo(kMaxRateHz), "Hz", "sample rate of " + what +
+             " (its period a whole multiple of sim.dt_s; the default is rounded to whole steps)");
+  if (sec.Has("rate_hz")) {
+    p->every_ticks = static_cast<int>(
+        TicksOf(sec, "rate_hz", 1.0 / rate_hz, dt_s, 1, std::numeric_limits<int>::max(), sim));
+  }
+  sec.Number("latency_s", &latency_s, Range::Closed(0.0, kMaxPeriodS), "s",
+             "delay from measurement to release (a whole multiple of sim.dt_s, at most 64 steps)");
   if (sec.Has("latency_s")) {
-    const long long n = TicksOf(sec, "latency_s", latency_s, dt_s, 0);
-    if (n > kSensorMaxLatencyTicks) {
-      sec.FailAtKey("latency_s", "more than " + std::to_string(kSensorMaxLatencyTicks) + " steps of sim.dt_s");
-    }
-    p->latency_ticks = static_cast<int>(n);
+    p->latency_ticks = static_cast<int>(TicksOf(sec, "latency_s", latency_s, dt_s, 0, kSensorMaxLatencyTicks, sim));
   }
   // Noise figures in the sensor's unit.
-  const auto read = [&](const std::string& key, Eigen::Matrix<double, N, 1>* v, Range r) {
-    Eigen::Matrix<double, N, 1> in = *v / to_si;
-    sec.Numbers(key.c_str(), in.data(), N, r);
-    *v = in * to_si;
+  const auto read = [&](const std::string& key, Eigen::Matrix<double, N, 1>* v, Range r,
+                        const std::string& unit, const std::string& meaning) {
+    sec.Numbers(key.c_str(), v->data(), N, r, unit, meaning, to_si);
   };
-  read("sigma_" + u, &p->sigma, Range::NonNegative());
-  read("bias_" + u, &p->bias, Range::Any());
-  read("bias_walk_" + u + "_per_sqrt_s", &p->bias_walk_sigma_per_sqrt_s, Range::NonNegative());
-  read("quantum_" + u, &p->quantum, Range::NonNegative());
-  sec.Number("dropout_prob", &p->dropout_prob, Range::Closed(0.0, 1.0));
-  sec.Boolean("ideal", &p->ideal);
-  // Scripted dropout windows [start_s, end_s), on the measurement tick.
-  const YAML::Node wins = sec.List("dropout_windows_s");
+  const std::string per = N == 1 ? "" : " (a number for every component or a list of " + std::to_string(N) + ")";
+  read("sigma_" + u, &p->sigma, Range::NonNegative(), u, "white noise, 1 sigma" + per);
+  read("bias_" + u, &p->bias, Range::Any(), u, "constant bias" + per);
+  read("bias_walk_" + u + "_per_sqrt_s", &p->bias_walk_sigma_per_sqrt_s, Range::NonNegative(),
+       u + "/sqrt(s)", "bias random walk" + per);
+  read("quantum_" + u, &p->quantum, Range::NonNegative(), u, "quantization step, 0 for none" + per);
+  sec.Number("dropout_prob", &p->dropout_prob, Range::Closed(0.0, 1.0), "1", "probability that a sample is lost");
+  sec.Boolean("ideal", &p->ideal, "this sensor exact: the true value every step");
+  // Scripted dropout windows [start_s, end_s), on the measurement time.
+  const YAML::Node wins = sec.List("dropout_windows_s", "list of [start_s, end_s]", "s", "none",
+                                   "scripted losses on the measurement time, at most 8, each in [0, 1e9] s");
   if (wins.size() > static_cast<size_t>(kSensorMaxDropoutWindows)) {
     sec.FailAtKey("dropout_windows_s", "at most " + std::to_string(kSensorMaxDropoutWindows) + " windows");
   }
   if (wins.size() > 0) p->num_dropout_windows = 0;
   for (size_t i = 0; i < wins.size(); ++i) {
     const std::string key = sec.KeyPath("dropout_windows_s") + "[" + std::to_string(i) + "]";
-    if (!wins[i].IsSequence() || wins[i].size() != 2) {
-      sec.Fail(wins[i], key, "expected [start_s, end_s]");
-    }
-    const double a = sec.ToNumber(wins[i][0], wins[i], key, Range::NonNegative());
-    const double b = sec.ToNumber(wins[i][1], wins[i], key, Range::NonNegative());
+    if (!wins[i].IsSequence() || wins[i].size() != 2) sec.Fail(wins[i], key, "expected [start_s, end_s]");
+    const double a = sec.ToNumber(wins[i][0], wins[i], key, Range::Closed(0.0, kMaxWindowS));
+    const double b = sec.ToNumber(wins[i][1], wins[i], key, Range::Closed(0.0, kMaxWindowS));
     if (!(b > a)) sec.Fail(wins[i], key, "end_s must be after start_s");
     p->dropout_windows[i] = {std::llround(a / dt_s), std::llround(b / dt_s)};
     ++p->num_dropout_windows;
@@ -79,31 +121,64 @@ void ReadSensor(YamlSection sec, const std::string& u, double to_si, double dt_s
   sec.Finish();
 }
 
+// The default suite at tick dt. Where the defaults' latencies exceed the delay line at a
+// tiny dt, the channels are built from their timing in seconds with latency_ticks past
+// the bound: valid only if the user sets a shorter latency (checked after the keys).
+SensorSuiteParams SensorDefaults(double dt, bool ideal, std::array<ChannelTiming, 8>* timing) {
+  constexpr double kRefTick = 0.01;  // every default rate and latency is a multiple of it
+  const SensorSuiteParams ref = DefaultSensorSuiteParams(kRefTick);
+  int i = 0;
+  const auto time_of = [&](const auto& ch) {
+    (*timing)[i++] = {ch.every_ticks * kRefTick, ch.latency_ticks * kRefTick};
+  };
+  time_of(ref.gnss_position), time_of(ref.gnss_velocity), time_of(ref.ahrs_euler), time_of(ref.body_rates);
+  time_of(ref.cable_length), time_of(ref.cable_angles_heli), time_of(ref.cable_angles_deck);
+  time_of(ref.ship_heading);
+  try {
+    return ideal ? IdealSensorSuiteParams(dt) : DefaultSensorSuiteParams(dt);
+  } catch (const std::invalid_argument&) {
+    SensorSuiteParams p = ideal ? IdealSensorSuiteParams(kRefTick) : ref;
+    i = 0;
+    const auto retime = [&](auto& ch) {
+      const ChannelTiming t = (*timing)[i++];
+      ch.tick_s = dt;
+      ch.every_ticks = std::max(1, static_cast<int>(std::lround(t.period_s / dt)));
+      ch.latency_ticks = static_cast<int>(std::lround(t.latency_s / dt));
+    };
+    retime(p.gnss_position), retime(p.gnss_velocity), retime(p.ahrs_euler), retime(p.body_rates);
+    retime(p.cable_length), retime(p.cable_angles_heli), retime(p.cable_angles_deck), retime(p.ship_heading);
+    return p;
+  }
+}
+
 // sensing and estimation: the sensors' defaults for the hardware class at sim.dt_s, the
 // per-sensor keys, then the navigator's filters, whose noise figures follow the sensors.
-void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
+void ReadSensing(YamlSection sec, YamlSection est, const YamlSection& sim, Scenario* s) {
   SensingConfig& c = s->sensing;
   const double dt = s->sim.dt_s;
   std::string mode = "truth";
-  sec.Choice("mode", &mode, {"truth", "measured"});
+  sec.Choice("mode", &mode, {"truth", "measured"},
+             "truth: the controller reads the true state; measured: only the sensors through the navigator");
   c.mode = mode == "measured" ? SensingMode::kMeasured : SensingMode::kTruth;
-  sec.Boolean("ideal", &c.ideal);
-  sec.Number("noise_scale", &c.noise_scale, Range::NonNegative());
+  const bool measured = c.mode == SensingMode::kMeasured;
+  sec.Boolean("ideal", &c.ideal, "every sensor exact: no noise, bias, quantization, delay or dropout");
+  sec.Number("noise_scale", &c.noise_scale, Range::Closed(0.0, 1e6), "1",
+             "multiplies every sensor's sigma, bias and bias walk (not its quantization)");
   SensorSuiteParams& p = c.sensors;
-  try {
-    p = c.ideal ? IdealSensorSuiteParams(dt) : DefaultSensorSuiteParams(dt);
-  } catch (const std::invalid_argument& e) {
-    // Only a measured run needs the defaults (a latency beyond the delay line at a tiny dt).
-    if (c.mode == SensingMode::kMeasured) sec.FailAtKey("mode", e.what());
-  }
-  ReadSensor(sec.Child("gnss_position"), "m", 1.0, dt, &p.gnss_position);
-  ReadSensor(sec.Child("gnss_velocity"), "mps", 1.0, dt, &p.gnss_velocity);
-  ReadSensor(sec.Child("ahrs_euler"), "deg", kDeg, dt, &p.ahrs_euler);
-  ReadSensor(sec.Child("body_rates"), "degps", kDeg, dt, &p.body_rates);
-  ReadSensor(sec.Child("cable_length"), "m", 1.0, dt, &p.cable_length);
-  ReadSensor(sec.Child("cable_angles_heli"), "deg", kDeg, dt, &p.cable_angles_heli);
-  ReadSensor(sec.Child("cable_angles_deck"), "deg", kDeg, dt, &p.cable_angles_deck);
-  ReadSensor(sec.Child("ship_heading"), "deg", kDeg, dt, &p.ship_heading);
+  std::array<ChannelTiming, 8> t{};
+  p = SensorDefaults(dt, c.ideal, &t);
+  ReadSensor(sec.Child("gnss_position"), "m", 1.0, dt, sim, "the GNSS position p_NH_N", t[0], &p.gnss_position);
+  ReadSensor(sec.Child("gnss_velocity"), "mps", 1.0, dt, sim, "the GNSS velocity v_NH_N", t[1], &p.gnss_velocity);
+  ReadSensor(sec.Child("ahrs_euler"), "deg", kRadPerDeg, dt, sim, "the AHRS attitude (phi, theta, psi)", t[2],
+             &p.ahrs_euler);
+  ReadSensor(sec.Child("body_rates"), "degps", kRadPerDeg, dt, sim, "the gyros' w_NH_H", t[3], &p.body_rates);
+  ReadSensor(sec.Child("cable_length"), "m", 1.0, dt, sim, "the winch's cable length", t[4], &p.cable_length);
+  ReadSensor(sec.Child("cable_angles_heli"), "deg", kRadPerDeg, dt, sim,
+             "the cable angles alpha, beta at the helicopter end", t[5], &p.cable_angles_heli);
+  ReadSensor(sec.Child("cable_angles_deck"), "deg", kRadPerDeg, dt, sim,
+             "the cable angles alpha_s, beta_s at the deck end", t[6], &p.cable_angles_deck);
+  ReadSensor(sec.Child("ship_heading"), "deg", kRadPerDeg, dt, sim, "the ship's heading psi_s", t[7],
+             &p.ship_heading);
   const auto scale = [&](auto& ch) {
     ch.sigma *= c.noise_scale;
     ch.bias *= c.noise_scale;
@@ -112,12 +187,20 @@ void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
   scale(p.gnss_position), scale(p.gnss_velocity), scale(p.ahrs_euler), scale(p.body_rates);
   scale(p.cable_length), scale(p.cable_angles_heli), scale(p.cable_angles_deck), scale(p.ship_heading);
   sec.Finish();
-  if (c.mode == SensingMode::kMeasured) {
-    try {
-      p.Validate();
-    } catch (const std::invalid_argument& e) {
-      sec.FailAtKey("mode", e.what());
-    }
+  // A default latency too long for the delay line at this sim.dt_s.
+  if (measured) {
+    const auto check = [&](const char* name, const auto& ch, double latency_s) {
+      if (ch.latency_ticks > kSensorMaxLatencyTicks) {
+        sim.FailAtKey("dt_s", "the default sensing." + std::string(name) + ".latency_s = " +
+                                  NumberText(latency_s) + " s is more than 64 steps of it; set a shorter one");
+      }
+    };
+    check("gnss_position", p.gnss_position, t[0].latency_s), check("gnss_velocity", p.gnss_velocity, t[1].latency_s);
+    check("ahrs_euler", p.ahrs_euler, t[2].latency_s), check("body_rates", p.body_rates, t[3].latency_s);
+    check("cable_length", p.cable_length, t[4].latency_s);
+    check("cable_angles_heli", p.cable_angles_heli, t[5].latency_s);
+    check("cable_angles_deck", p.cable_angles_deck, t[6].latency_s);
+    check("ship_heading", p.ship_heading, t[7].latency_s);
   }
 
   // The navigator: its assumed noise is the sensors' (floored: a filter needs some).
@@ -143,83 +226,175 @@ void ReadSensing(YamlSection sec, YamlSection est, Scenario* s) {
                                p.cable_angles_heli.quantum.squaredNorm() / 24.0);
   n.rel_meas_sigma_m = floor(std::hypot(cable_m * ang, lever_m * p.ahrs_euler.sigma.head<2>().norm() / std::sqrt(2.0),
                                         p.cable_length.sigma[0]), 1e-4);
-  est.Number("degenerate_tol", &n.degenerate_tol, Range::Closed(0.0, 0.99));
+  est.Number("degenerate_tol", &n.degenerate_tol, Range::Closed(0.0, 0.99), "1",
+             "E15 samples whose conditioning is at or below it are counted as degenerate and not used [decision]");
   YamlSection h = est.Child("heli");
-  h.Number("attitude_tau_s", &n.heli.attitude_tau_s, Range::Positive());
-  h.Vector3("accel_noise_psd", &n.heli.accel_noise_psd, Range::Positive());
-  h.Number("max_gnss_age_s", &n.heli.max_gnss_age_s, Range::Positive());
-  h.Number("max_ahrs_age_s", &n.heli.max_ahrs_age_s, Range::Positive());
+  h.Number("attitude_tau_s", &n.heli.attitude_tau_s, Range::PositiveUpTo(kMaxPeriodS), "s",
+           "the helicopter filter's complementary-filter time constant (>= sim.dt_s)");
+  h.Vector3("accel_noise_psd", &n.heli.accel_noise_psd, Range::Positive(), "m/s^2/sqrt(Hz)",
+            "error of the commanded acceleration, per N axis");
+  h.Number("max_gnss_age_s", &n.heli.max_gnss_age_s, Range::Positive(), "s", "an older GNSS fix is unhealthy");
+  h.Number("max_ahrs_age_s", &n.heli.max_ahrs_age_s, Range::Positive(), "s", "an older AHRS sample is unhealthy");
   h.Finish();
+  // Checks between keys: among the user's own keys always; those a default of another
+  // key breaks (through sim.dt_s) only where the filters run, in a measured run.
+  if ((measured || h.Has("attitude_tau_s")) && !(n.heli.attitude_tau_s >= dt)) {
+    FailDerived(h, "attitude_tau_s", sim, "dt_s",
+                Is("estimation.heli.attitude_tau_s", n.heli.attitude_tau_s, "s") + " must be >= " +
+                    Is("sim.dt_s", dt, "s"));
+  }
   YamlSection d = est.Child("deck");
-  d.Integer("num_modes", &n.deck.num_modes, 1, kDeckMaxModes);
+  d.Integer("num_modes", &n.deck.num_modes, 1, kDeckMaxModes, "oscillators per deck channel");
   std::array<double, kDeckMaxModes> f_hz;
-  for (int i = 0; i < kDeckMaxModes; ++i) f_hz[i] = n.deck.initial_freq_radps[i] / (2.0 * std::numbers::pi);
-  if (d.Has("initial_freq_hz")) {
-    const YAML::Node v = d.List("initial_freq_hz");
-    if (static_cast<int>(v.size()) != n.deck.num_modes) {
+  for (int i = 0; i < kDeckMaxModes; ++i) f_hz[i] = n.deck.initial_freq_radps[i] / kRadpsPerHz;
+  std::string guesses = "[";
+  for (int i = 0; i < n.deck.num_modes; ++i) guesses += (i ? ", " : "") + NumberText(f_hz[i]);
+  // A list of exactly num_modes (not one number for all: the guesses must differ).
+  const YAML::Node fl = d.List("initial_freq_hz", "list of num_modes numbers", "Hz", guesses + "]",
+                               "the starting guesses of the tracked frequencies");
+  const bool freq_given = d.Has("initial_freq_hz");
+  if (freq_given) {
+    if (static_cast<int>(fl.size()) != n.deck.num_modes) {
       d.FailAtKey("initial_freq_hz", "expected a list of num_modes = " + std::to_string(n.deck.num_modes) + " numbers");
     }
-    d.Numbers("initial_freq_hz", f_hz.data(), n.deck.num_modes, Range::Positive());
+    for (int i = 0; i < n.deck.num_modes; ++i) {
+      f_hz[i] = d.ToNumber(fl[i], fl[i], d.KeyPath("initial_freq_hz"), Range::PositiveUpTo(kMaxRateHz));
+    }
   }
-  for (int i = 0; i < kDeckMaxModes; ++i) n.deck.initial_freq_radps[i] = 2.0 * std::numbers::pi * f_hz[i];
-  double fmin = n.deck.min_freq_radps / (2.0 * std::numbers::pi), fmax = n.deck.max_freq_radps / (2.0 * std::numbers::pi);
-  d.Number("min_freq_hz", &fmin, Range::Positive());
-  d.Number("max_freq_hz", &fmax, Range::Positive());
-  n.deck.min_freq_radps = 2.0 * std::numbers::pi * fmin;
-  n.deck.max_freq_radps = 2.0 * std::numbers::pi * fmax;
-  d.Number("gate_sigma", &n.deck.gate_sigma, Range::Positive());
-  d.Number("max_coast_s", &n.deck.max_coast_s, Range::Positive());
-  d.Integer("warmup_samples", &n.deck.warmup_samples, 1, 1000000);
+  for (int i = 0; i < kDeckMaxModes; ++i) n.deck.initial_freq_radps[i] = kRadpsPerHz * f_hz[i];
+  double fmin = n.deck.min_freq_radps / kRadpsPerHz, fmax = n.deck.max_freq_radps / kRadpsPerHz;
+  d.Number("min_freq_hz", &fmin, Range::PositiveUpTo(kMaxRateHz), "Hz", "lower bound of the tracked frequencies");
+  d.Number("max_freq_hz", &fmax, Range::PositiveUpTo(kMaxRateHz), "Hz", "upper bound of the tracked frequencies");
+  n.deck.min_freq_radps = kRadpsPerHz * fmin;
+  n.deck.max_freq_radps = kRadpsPerHz * fmax;
+  d.Number("gate_sigma", &n.deck.gate_sigma, Range::Positive(), "1", "innovation gate, in sigmas");
+  d.Number("max_coast_s", &n.deck.max_coast_s, Range::Positive(), "s",
+           "a channel without samples for longer is unhealthy");
+  d.Integer("warmup_samples", &n.deck.warmup_samples, 1, 1000000, "samples before the filter reports healthy");
   YamlSection rel = est.Child("relative");
-  rel.Boolean("from_tether", &n.relative_from_tether);
-  rel.Number("accel_psd", &n.rel_accel_psd, Range::Positive());
-  rel.Number("max_age_s", &n.rel_max_age_s, Range::Positive());
+  rel.Boolean("from_tether", &n.relative_from_tether,
+              "the relative state deck - helicopter from the tether vector (false: the deck filter's own)");
+  rel.Number("accel_psd", &n.rel_accel_psd, Range::Positive(), "m/s^2/sqrt(Hz)",
+             "error of the relative filter's input a_deck - a_cmd");
+  rel.Number("max_age_s", &n.rel_max_age_s, Range::Positive(), "s",
+             "older tether samples fall back to the deck filter");
   rel.Finish();
   d.Finish();
-  // Ranges between fields (frequencies within their bounds, ...) as the filters check them.
+  est.Finish();
+  if (!(fmin < fmax)) {
+    FailDerived(d, d.context().given.count("estimation.deck.max_freq_hz") ? "max_freq_hz" : "min_freq_hz", d,
+                "min_freq_hz", "min_freq_hz = " + NumberText(fmin) + " Hz must be below max_freq_hz = " +
+                                   NumberText(fmax) + " Hz");
+  }
+  for (int i = 0; i < n.deck.num_modes; ++i) {
+    if (f_hz[i] < fmin || f_hz[i] > fmax) {
+      const char* key = freq_given ? "initial_freq_hz"
+                        : d.context().given.count("estimation.deck.min_freq_hz") ? "min_freq_hz"
+                                                                                 : "max_freq_hz";
+      d.FailAtKey(key, "the guess " + NumberText(f_hz[i]) + " Hz is outside [min_freq_hz, max_freq_hz] = [" +
+                           NumberText(fmin) + ", " + NumberText(fmax) + "] Hz");
+    }
+  }
+  // The filters' own checks (frequencies 1.2 times apart, ...), on the deck section.
+  if (!measured) return;
   try {
     n.Validate();
   } catch (const std::invalid_argument& e) {
-    est.Fail(YAML::Node(), "estimation", e.what());
+    est.Fail(d.KeyNode("initial_freq_hz"), "estimation.deck", e.what());
   }
-  est.Finish();
 }
 
-void ReadHelicopter(YamlSection sec, HelicopterParams* p) {
-  for (const NamedParam& np : HelicopterParamTable()) {
-    const bool must_be_positive = np.name == "m" || np.name == "Ixx" || np.name == "Iyy" ||
-                                  np.name == "Izz" || np.name.starts_with("tau");
-    sec.Number(np.name.data(), &(p->*np.member), must_be_positive ? Range::Positive() : Range::Any());
+// Table I by name, with the unit of each value and what it is (MODEL.md section 4).
+struct HeliKey {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+constexpr std::array<HeliKey, 47> kHeliKeys = {{
+    {"m", "kg", "mass"}, {"Ixx", "kg m^2", "roll inertia"}, {"Iyy", "kg m^2", "pitch inertia"},
+    {"Izz", "kg m^2", "yaw inertia"},
+    {"Xu", "1/s", "surge damping (per unit mass)"}, {"Xa", "m/s^2/rad", "longitudinal flapping force"},
+    {"Yv", "1/s", "sway damping"}, {"Yb", "m/s^2/rad", "lateral flapping force"},
+    {"Yped", "m/s^2", "side force per pedal"}, {"Lu", "rad/(m s)", "roll from surge speed"},
+    {"Lv", "rad/(m s)", "roll from sway speed"}, {"Lw", "rad/(m s)", "roll from heave speed"},
+    {"Lb", "1/s^2", "roll moment of lateral flapping (per unit inertia)"},
+    {"Mu", "rad/(m s)", "pitch from surge speed"}, {"Mv", "rad/(m s)", "pitch from sway speed"},
+    {"Mw", "rad/(m s)", "pitch from heave speed"}, {"Ma", "1/s^2", "pitch moment of longitudinal flapping"},
+    {"Mcol", "rad/s^2", "pitch per collective"}, {"Nv", "rad/(m s)", "yaw from sway speed"},
+    {"Np", "1/s", "yaw from roll rate"}, {"Nw", "rad/(m s)", "yaw from heave speed"},
+    {"Nr", "1/s", "yaw damping"}, {"Nrfb", "1/s", "yaw from the yaw-damper state"},
+    {"Ncol", "rad/s^2", "yaw per collective"}, {"Nped", "rad/s^2", "yaw per pedal"},
+    {"Kr", "1", "yaw damper: r_fb' = Kr r + Krfb r_fb"}, {"Krfb", "1/s", "yaw damper's own pole"},
+    {"Za", "m/s^2/rad", "heave force of longitudinal flapping"}, {"Zb", "m/s^2/rad", "heave force of lateral flapping"},
+    {"Zw", "1/s", "heave damping"}, {"Zr", "m/s", "heave from yaw rate"}, {"Zcol", "m/s^2", "heave per collective"},
+    {"Ab", "1", "flapping coupling (rotor dynamics; unused by the quasi-static plant)"},
+    {"Ac", "1", "flapping to stabilizer bar (unused)"}, {"Ba", "1", "flapping coupling (unused)"},
+    {"Bd", "1", "flapping to stabilizer bar (unused)"}, {"Alat", "rad", "flapping per lateral cyclic (unused)"},
+    {"Alon", "rad", "flapping per longitudinal cyclic (unused)"}, {"Blat", "rad", "flapping per lateral cyclic (unused)"},
+    {"Blon", "rad", "flapping per longitudinal cyclic (unused)"}, {"Clon", "rad", "stabilizer bar per cyclic (unused)"},
+    {"Dlat", "rad", "stabilizer bar per cyclic (unused)"}, {"tau_f", "s", "rotor flapping time constant (unused)"},
+    {"tau_s", "s", "stabilizer bar time constant (unused)"}, {"tauf", "s", "alias of tau_f"},
+    {"taus", "s", "alias of tau_s"}, {"g", "m/s^2", "gravity"},
+}};
+
+void ReadHelicopter(YamlSection sec, HelicopterParams* p, const std::string& whose) {
+  for (const HeliKey& k : kHeliKeys) {
+    const NamedParam* np = nullptr;
+    for (const NamedParam& e : HelicopterParamTable()) {
+      if (e.name == k.name) np = &e;
+    }
+    const std::string_view name = k.name;
+    const bool positive = name == "m" || name == "Ixx" || name == "Iyy" || name == "Izz" || name.starts_with("tau");
+    if (np == nullptr) throw std::logic_error(std::string("no HelicopterParams member for ") + k.name);
+    sec.Number(k.name, &(p->*(np->member)), positive ? Range::Positive() : Range::Any(), k.unit,
+               whose + "Table I: " + k.meaning);
   }
-  sec.Vector3("r_hc_m", &p->r_HC_H, Range::Closed(-10.0, 10.0));
+  sec.Vector3("r_hc_m", &p->r_HC_H, Range::Closed(-10.0, 10.0), "m",
+              whose + "cable attachment from the CoM, body axes [decision]");
+  // An alias and its name given together would silently pick one.
+  if (sec.Has("tau_f") && sec.Has("tauf")) sec.FailAtKey("tauf", "give tau_f or its alias tauf, not both");
+  if (sec.Has("tau_s") && sec.Has("taus")) sec.FailAtKey("taus", "give tau_s or its alias taus, not both");
   sec.Finish();
 }
 
 void ReadShip(YamlSection sec, DeckMotionParams* ship) {
   std::string kind = "paper";
-  sec.Choice("kind", &kind, {"static", "paper", "multisine"});
+  sec.Choice("kind", &kind, {"static", "paper", "multisine"},
+             "static: anchor at the origin, level; paper: section IV; multisine: ship.multisine");
   YamlSection ms = sec.Child("multisine");
-  if (kind == "multisine") {
+  const bool multisine = kind == "multisine";
+  if (multisine) {
     ship->kind = DeckKind::kMultisine;
     for (auto& t : ship->terms) t.clear();
-    for (int d = 0; d < kNumDeckDof; ++d) {
-      const YAML::Node list = ms.List(kDeckDofNames[d]);
-      for (size_t i = 0; i < list.size(); ++i) {
-        YamlSection term(list[i], ms.KeyPath(kDeckDofNames[d]) + "[" + std::to_string(i) + "]", &sec.file());
-        SineTerm st;
-        term.Number("amp", &st.amp, Range::Any());
-        term.Number("freq_hz", &st.freq_hz, Range::NonNegative());
-        term.Number("phase_rad", &st.phase_rad, Range::Any());
-        term.Finish();
-        ship->terms[d].push_back(st);
-      }
-    }
-  } else if (ms.Has("surge") || ms.Has("sway") || ms.Has("heave") || ms.Has("roll") ||
-             ms.Has("pitch") || ms.Has("yaw")) {
-    sec.FailAtKey("multisine", "given, but ship.kind is '" + kind + "', not 'multisine'");
-  } else {
-    *ship = kind == "static" ? DeckMotionParams{DeckKind::kStatic, {}} : PaperDeckMotion();
   }
+  size_t components = 0;
+  for (int d = 0; d < kNumDeckDof; ++d) {
+    const bool angle = d >= 3;
+    const std::string dof = kDeckDofNames[d];
+    const YAML::Node list = ms.List(kDeckDofNames[d], "list of {amp, freq_hz, phase_rad}", "", "none",
+                                    "sine components of the deck's " + dof + " (ship.kind multisine)");
+    // In a describing pass, the keys of one component.
+    const size_t n = sec.describing() ? 1 : list.size();
+    for (size_t i = 0; i < n; ++i) {
+      const std::string at = ms.KeyPath(dof) + (sec.describing() ? "[]" : "[" + std::to_string(i) + "]");
+      YamlSection term(sec.describing() ? YAML::Node() : list[i], at, &sec.context());
+      SineTerm st;
+      term.Number("amp", &st.amp, angle ? Range::Closed(-std::numbers::pi / 2, std::numbers::pi / 2) : Range::Any(),
+                  angle ? "rad" : "m", "amplitude" + std::string(angle ? " (radians, at most pi/2)" : ""));
+      term.Number("freq_hz", &st.freq_hz, Range::Closed(0.0, kMaxRateHz), "Hz", "frequency");
+      term.Number("phase_rad", &st.phase_rad, Range::Any(), "rad", "phase");
+      term.Finish();
+      if (multisine && !sec.describing()) ship->terms[d].push_back(st);
+    }
+    components += list.size();
+  }
+  if (!multisine && components > 0) {
+    sec.FailAtKey("multisine", "given, but ship.kind is '" + kind + "', not 'multisine'");
+  }
+  if (multisine && components == 0 && !sec.describing()) {
+    sec.FailAtKey("kind", "multisine with no components in ship.multisine (for a still deck use ship.kind: static)");
+  }
+  if (!multisine) *ship = kind == "static" ? DeckMotionParams{DeckKind::kStatic, {}} : PaperDeckMotion();
   ms.Finish();
   sec.Finish();
 }
@@ -229,145 +404,264 @@ void ReadController(YamlSection sec, Scenario* s) {
   // The autopilot's own model of the vehicle: the helicopter's values unless overridden
   // here (model mismatch, for robustness studies).
   c.model = s->plant.heli;
-  ReadHelicopter(sec.Child("model"), &c.model);
+  ReadHelicopter(sec.Child("model"), &c.model, "the autopilot's model: ");
   std::string hlc = "transient_aware";
-  sec.Choice("hlc", &hlc, {"paper", "transient_aware"});
+  sec.Choice("hlc", &hlc, {"paper", "transient_aware"}, "paper: E18-E22 as written; transient_aware: the project's");
   c.hlc.formulation = hlc == "paper" ? HlcFormulation::kPaper : HlcFormulation::kTransientAware;
-  sec.Number("dt_llc_s", &s->dt_llc_s, Range::Positive());
-  sec.Number("dt_hlc_s", &s->dt_hlc_s, Range::Positive());
-  sec.Number("h_d_m", &c.h_d_m, Range::Positive());
-  sec.Number("tension_pref_N", &c.hlc.tension_pref_N, Range::NonNegative());
-  sec.Number("max_setpoint_offset_m", &c.hlc.max_setpoint_offset_m, Range::NonNegative());
-  sec.Number("weight_x_d", &c.hlc.weight_x_d, Range::NonNegative());
-  sec.Number("weight_y_d", &c.hlc.weight_y_d, Range::NonNegative());
-  sec.Number("weight_tension", &c.hlc.weight_tension, Range::NonNegative());
-  sec.Integer("max_iterations", &c.hlc.max_iterations, 1, 1000);
-  sec.Number("residual_tol_Nm", &c.hlc.residual_tol_Nm, Range::Positive());
+  sec.Number("dt_llc_s", &s->dt_llc_s, Range::PositiveUpTo(kMaxPeriodS), "s", "LLC period, a whole multiple of sim.dt_s");
+  sec.Number("dt_hlc_s", &s->dt_hlc_s, Range::PositiveUpTo(kMaxPeriodS), "s", "HLC period, a whole multiple of sim.dt_s");
+  sec.Number("h_d_m", &c.h_d_m, Range::PositiveUpTo(1e3), "m", "CoM height above the anchor: z_d = z_S - h_d [decision]");
+  sec.Number("tension_pref_N", &c.hlc.tension_pref_N, Range::NonNegative(), "N",
+             "preferred tension: the point E21's solve prefers in its redundant set");
+  sec.Number("max_setpoint_offset_m", &c.hlc.max_setpoint_offset_m, Range::NonNegative(), "m",
+             "bound on |x_d - x|, |y_d - y|");
+  sec.Number("weight_x_d", &c.hlc.weight_x_d, Range::NonNegative(), "1/m^2", "preference weight of x_d at the anchor");
+  sec.Number("weight_y_d", &c.hlc.weight_y_d, Range::NonNegative(), "1/m^2", "preference weight of y_d at the anchor");
+  sec.Number("weight_tension", &c.hlc.weight_tension, Range::NonNegative(), "1/(100 N)^2",
+             "preference weight of the tension at tension_pref_N");
+  sec.Integer("max_iterations", &c.hlc.max_iterations, 1, 1000, "E21 solve: most iterations");
+  sec.Number("residual_tol_Nm", &c.hlc.residual_tol_Nm, Range::Positive(), "N m",
+             "E21 solve: a solve within it has met the moment");
   YamlSection llc = sec.Child("llc");
-  llc.Vector3("kp_per_s2", &c.llc.kp_per_s2, Range::NonNegative());
-  llc.Vector3("kd_per_s", &c.llc.kd_per_s, Range::NonNegative());
+  llc.Vector3("kp_per_s2", &c.llc.kp_per_s2, Range::NonNegative(), "1/s^2", "E17 position gains per N axis");
+  llc.Vector3("kd_per_s", &c.llc.kd_per_s, Range::NonNegative(), "1/s", "E17 velocity gains per N axis");
   llc.Finish();
   YamlSection att = sec.Child("attitude");
-  att.Vector3("kp_per_s2", &c.hlc.kp_att_per_s2, Range::NonNegative());
-  att.Vector3("kd_per_s", &c.hlc.kd_att_per_s, Range::NonNegative());
+  att.Vector3("kp_per_s2", &c.hlc.kp_att_per_s2, Range::NonNegative(), "1/s^2", "E20 attitude gains per Euler angle");
+  att.Vector3("kd_per_s", &c.hlc.kd_att_per_s, Range::NonNegative(), "1/s", "E20 rate gains per Euler angle");
   att.Finish();
   YamlSection xy = sec.Child("xy_hold");
-  double max_offset_deg = c.hlc.xy_hold.max_offset_rad * 180.0 / std::numbers::pi;
-  xy.Number("max_offset_deg", &max_offset_deg, Range::Closed(0.0, 30.0));
-  c.hlc.xy_hold.max_offset_rad = max_offset_deg * std::numbers::pi / 180.0;
-  xy.Number("kp_per_s2", &c.hlc.xy_hold.kp_per_s2, Range::NonNegative());
-  xy.Number("kd_per_s", &c.hlc.xy_hold.kd_per_s, Range::NonNegative());
+  xy.Scaled("max_offset_deg", &c.hlc.xy_hold.max_offset_rad, kRadPerDeg, Range::Closed(0.0, 30.0), "deg",
+            "x/y hold: bound on the attitude offset from the deck that steers x, y over the anchor (0: off)");
+  xy.Number("kp_per_s2", &c.hlc.xy_hold.kp_per_s2, Range::NonNegative(), "1/s^2",
+            "x/y hold: commanded x'' = -(kp e + kd e') relative to the anchor, within the bound");
+  xy.Number("kd_per_s", &c.hlc.xy_hold.kd_per_s, Range::NonNegative(), "1/s", "x/y hold: velocity gain");
+  if (c.hlc.xy_hold.max_offset_rad == 0.0 && (xy.Has("kp_per_s2") || xy.Has("kd_per_s"))) {
+    xy.Warn(xy.Has("kp_per_s2") ? "kp_per_s2" : "kd_per_s", "has no effect: the x/y hold is off (max_offset_deg is 0)");
+  }
   xy.Finish();
   YamlSection lim = sec.Child("limits");
   InputLimits& L = c.limits;
-  lim.Number("flap_max_rad", &L.flap_max_rad, Range::Positive());
-  lim.Number("dcol_min", &L.dcol_min);
-  lim.Number("dcol_max", &L.dcol_max);
-  lim.Number("dped_min", &L.dped_min);
-  lim.Number("dped_max", &L.dped_max);
-  lim.Number("tension_min_N", &L.tension_min_N, Range::NonNegative());
-  lim.Number("tension_max_N", &L.tension_max_N, Range::NonNegative());
-  if (L.dcol_min > L.dcol_max) lim.FailAtKey("dcol_min", "must be <= dcol_max");
-  if (L.dped_min > L.dped_max) lim.FailAtKey("dped_min", "must be <= dped_max");
-  if (L.tension_min_N > L.tension_max_N) lim.FailAtKey("tension_min_N", "must be <= tension_max_N");
+  lim.Number("flap_max_rad", &L.flap_max_rad, Range::PositiveUpTo(std::numbers::pi / 2), "rad", "bound on |a|, |b| [decision]");
+  lim.Number("dcol_min", &L.dcol_min, Range::Any(), "1", "collective lower limit (Table I units) [decision]");
+  lim.Number("dcol_max", &L.dcol_max, Range::Any(), "1", "collective upper limit [decision]");
+  lim.Number("dped_min", &L.dped_min, Range::Any(), "1", "pedal lower limit [decision]");
+  lim.Number("dped_max", &L.dped_max, Range::Any(), "1", "pedal upper limit [decision]");
+  lim.Number("tension_min_N", &L.tension_min_N, Range::NonNegative(), "N", "winch minimum: keeps the cable taut [decision]");
+  lim.Number("tension_max_N", &L.tension_max_N, Range::NonNegative(), "N", "winch maximum [decision]");
+  if (L.dcol_min > L.dcol_max) lim.FailAtKey(lim.Has("dcol_min") ? "dcol_min" : "dcol_max", "dcol_min must be <= dcol_max");
+  if (L.dped_min > L.dped_max) lim.FailAtKey(lim.Has("dped_min") ? "dped_min" : "dped_max", "dped_min must be <= dped_max");
+  if (L.tension_min_N > L.tension_max_N) {
+    lim.FailAtKey(lim.Has("tension_min_N") ? "tension_min_N" : "tension_max_N", "tension_min_N must be <= tension_max_N");
+  }
   lim.Finish();
   if (c.hlc.tension_pref_N < L.tension_min_N || c.hlc.tension_pref_N > L.tension_max_N) {
-    sec.FailAtKey("tension_pref_N", "must lie within the tension limits");
+    const char* key = sec.Has("tension_pref_N") ? "tension_pref_N" : nullptr;
+    if (key != nullptr) sec.FailAtKey(key, "must lie within the tension limits [tension_min_N, tension_max_N]");
+    lim.FailAtKey(lim.Has("tension_min_N") ? "tension_min_N" : "tension_max_N",
+                  "the limits must hold tension_pref_N = " + NumberText(c.hlc.tension_pref_N) + " N");
   }
   sec.Finish();
 }
 
-// A copy of n without source marks: an override has no line in the scenario file.
+// The line (0-based) of the dotted key in the document, or -1.
+int LineOf(const YAML::Node& root, const std::string& dotted) {
+  YAML::Node cur = root;
+  size_t start = 0;
+  YAML::Node key;
+  while (true) {
+    const size_t dot = dotted.find('.', start);
+    const std::string part = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!cur.IsMap()) return -1;
+    YAML::Node next;
+    for (const auto& kv : cur) {
+      if (kv.first.Scalar() == part) key = kv.first, next = kv.second;
+    }
+    if (!next) return -1;
+    if (dot == std::string::npos) return key.Mark().line;
+    cur.reset(next);
+    start = dot + 1;
+  }
+}
+
+// Where a message about the dotted key is reported: its --set argument, or file:line.
+std::string KeyWhere(const YamlSection& top, const YAML::Node& root, const std::string& key) {
+  std::string at = top.Where(YAML::Node(), key);
+  const int line = LineOf(root, key);
+  if (line >= 0 && !at.starts_with("--set")) at += ":" + std::to_string(line + 1);
+  return at;
+}
+
+// The autopilot's own model must be invertible where the LLC inverts it (E16): name the
+// key the user wrote, under controller.model or (inherited) under helicopter.
+void CheckControllerModel(const YamlSection& top, const YAML::Node& root, const Scenario& s) {
+  const HelicopterParams& m = s.controller.model;
+  const YamlContext& ctx = top.context();
+  for (const auto& [name, v] : {std::pair{"Xa", m.Xa}, std::pair{"Yb", m.Yb}, std::pair{"Zcol", m.Zcol}}) {
+    if (v != 0.0) continue;
+    const std::string own = std::string("controller.model.") + name;
+    const std::string key = ctx.given.count(own) ? own : std::string("helicopter.") + name;
+    throw ConfigError(KeyWhere(top, root, key) + ": " + key +
+                      ": must be non-zero: the LLC inverts the autopilot's model through Xa, Yb, Zcol (E16)");
+  }
+}
+
+// A copy of n without source marks (an override has no line in the scenario file),
+// keeping the tags, so --set types its values as the file does.
 YAML::Node WithoutMarks(const YAML::Node& n) {
-  if (n.IsScalar()) return YAML::Node(n.Scalar());
+  if (n.IsScalar()) {
+    YAML::Node s(n.Scalar());
+    s.SetTag(n.Tag());
+    return s;
+  }
   YAML::Node out(n.Type());
   if (n.IsSequence()) {
     for (const YAML::Node& item : n) out.push_back(WithoutMarks(item));
   } else if (n.IsMap()) {
-    for (const auto& kv : n) out[kv.first.Scalar()] = WithoutMarks(kv.second);
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) throw ConfigError("a key must be a plain name");
+      out[kv.first.Scalar()] = WithoutMarks(kv.second);
+    }
   }
   return out;
 }
 
-// Applies one --set override "a.b.c=VALUE" to the document.
-void ApplyOverride(YAML::Node root, const std::string& kv) {
+// Applies one --set override "a.b.c=VALUE" to the document; records it for errors.
+void ApplyOverride(YAML::Node root, const std::string& kv, YamlContext* ctx) {
+  const std::string arg = "--set " + Quoted(kv, 80);
   const size_t eq = kv.find('=');
-  if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + kv + ": expected KEY=VALUE");
-  const std::string key = kv.substr(0, eq);
+  if (eq == std::string::npos || eq == 0) throw ConfigError(arg + ": expected KEY=VALUE");
+  const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
+  // VALUE is one YAML value: no second document, no unclosed quote.
   YAML::Node value;
   try {
-    value = WithoutMarks(YAML::Load(kv.substr(eq + 1)));
+    const size_t q = text.find_first_not_of(" \t");
+    if (q != std::string::npos && (text[q] == '"' || text[q] == '\'')) {
+      const size_t last = text.find_last_not_of(" \t");
+      if (last == q || text[last] != text[q]) throw ConfigError(arg + ": malformed value: a quote that is never closed");
+    }
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) throw ConfigError(arg + ": malformed value: more than one YAML document");
+    value = WithoutMarks(docs.empty() ? YAML::Node() : docs[0]);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("--set " + kv + ": malformed value: " + e.msg);
+    throw ConfigError(arg + ": malformed value: " + Quoted(e.msg, 120));
   }
   YAML::Node cur = root;
   size_t start = 0;
   for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
     const std::string part = key.substr(start, dot - start);
-    if (part.empty()) throw ConfigError("--set " + kv + ": empty part in key '" + key + "'");
+    if (part.empty()) throw ConfigError(arg + ": empty part in the key");
     if (cur[part] && !cur[part].IsMap()) {
-      throw ConfigError("--set " + kv + ": '" + key.substr(0, dot) + "' is not a section");
+      throw ConfigError(arg + ": " + Quoted(key.substr(0, dot), 80) + " is not a section");
     }
     if (!cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
     cur.reset(cur[part]);
   }
-  if (start == key.size()) throw ConfigError("--set " + kv + ": empty part in key '" + key + "'");
+  if (start == key.size()) throw ConfigError(arg + ": empty part in the key");
   cur[key.substr(start)] = value;
+  ctx->overrides[key] = kv;
 }
 
-}  // namespace
+// The line (0-based) of the scalar holding the sentinel (an unclosed quote swallowed
+// it), or -1.
+int SentinelLine(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar().find(kSentinel) != std::string::npos ? n.Mark().line : -1;
+  if (n.IsSequence()) {
+    for (const YAML::Node& item : n) {
+      if (const int l = SentinelLine(item); l >= 0) return l;
+    }
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) {
+      if (const int l = SentinelLine(kv.first); l >= 0) return l;
+      if (const int l = SentinelLine(kv.second); l >= 0) return l;
+    }
+  }
+  return -1;
+}
 
-Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
-                          const std::string& base_dir, const std::string& name,
-                          const std::vector<std::string>& overrides) {
-  YAML::Node root;
+// The text as one well-formed YAML document.
+YAML::Node ParseDocument(const std::string& yaml, const std::string& file) {
+  const std::string& where = file;
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(yaml);
+    docs = YAML::LoadAll(yaml);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    throw ConfigError(where + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + Quoted(e.msg, 120));
   }
-  if (!overrides.empty()) {
-    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    if (!root.IsMap()) throw ConfigError(file + ": expected a mapping of keys at the top");
-    for (const std::string& kv : overrides) ApplyOverride(root, kv);
+  if (docs.size() > 1) {
+    const int line = docs[1].Mark().line;
+    throw ConfigError(where + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
+                      ": a second YAML document (after '---'): a scenario file is one document");
   }
-  Scenario s;
-  s.name = name;
-  s.source = file;
-  YamlSection top(root, "", &file);
-  top.String("name", &s.name);
-  top.String("description", &s.description);
+  const YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
+  if (!root.IsMap() && !root.IsNull()) return root;  // YamlSection refuses it
+  // A quoted string left open runs to the end of the file: the sentinel appended after
+  // the text is then inside it, not a key of its own.
+  bool complete = false;
+  int line = -1;
+  try {
+    const std::vector<YAML::Node> probe = YAML::LoadAll(yaml + "\n" + kSentinel + ": 0\n");
+    for (const YAML::Node& d : probe) {
+      if (d.IsMap() && d[kSentinel]) complete = true;
+      if (line < 0) line = SentinelLine(d);
+    }
+  } catch (const YAML::Exception&) {
+  }
+  if (!complete) {
+    throw ConfigError(where + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
+                      ": malformed YAML: a quoted string or block that is never closed runs to the end of the file");
+  }
+  return root;
+}
 
-  // sim, initial, helicopter, ship, controller, open_loop, output, metrics.
+// Reads the whole scenario from root; in a describing context every key is declared.
+Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::string& base_dir) {
+  Scenario s;
+  // The defaults are the paper's case (the tuned transient-aware HLC of the built-in
+  // `paper`): a scenario with no keys runs it.
+  s.controller.hlc.weight_tension = 0.003;
+  s.controller.hlc.kp_att_per_s2 = Vec3(9, 9, 9);
+  s.controller.hlc.kd_att_per_s = Vec3(6, 6, 6);
+  YamlSection top(root, "", ctx);
+  top.String("name", &s.name, "the scenario's label in summary.json (default: the built-in name or file stem)");
+  top.String("description", &s.description, "free text");
+
+  // sim, initial, helicopter, ship, controller, seed, sensing, open_loop, output, metrics.
   YamlSection sim = top.Child("sim");
-  sim.Number("duration_s", &s.sim.duration_s, Range::Positive());
-  sim.Number("dt_s", &s.sim.dt_s, Range::Closed(1e-6, 1.0));
-  sim.Number("max_excursion_m", &s.sim.max_excursion_m, Range::Positive());
-  sim.Number("max_att_err_deg", &s.sim.max_att_err_deg, Range::Closed(1.0, 180.0));
-  sim.Number("min_height_m", &s.sim.min_height_m, Range::Any());
+  sim.Number("duration_s", &s.sim.duration_s, Range::PositiveUpTo(kMaxDurationS), "s",
+             "simulated time (a whole multiple of sim.dt_s)");
+  sim.Number("dt_s", &s.sim.dt_s, Range::Closed(1e-6, 1.0), "s", "plant step, classical RK4");
+  sim.Number("max_excursion_m", &s.sim.max_excursion_m, Range::Positive(), "m",
+             "stop when the helicopter is farther from the anchor");
+  sim.Number("max_att_err_deg", &s.sim.max_att_err_deg, Range::Closed(1.0, 180.0), "deg",
+             "stop when an attitude angle is farther from the deck's (control lost)");
+  sim.Number("min_height_m", &s.sim.min_height_m, Range::Any(), "m",
+             "stop when the CoM is lower above the anchor (deck strike) [decision]");
   sim.Finish();
 
   YamlSection init = top.Child("initial");
   s.initial.position_given = init.Has("position_m");
-  init.Vector3("position_m", &s.initial.position_m);
-  init.Vector3("euler_rad", &s.initial.euler_rad, Range::Closed(-4.0, 4.0));
-  init.Vector3("velocity_body_mps", &s.initial.velocity_body_mps);
-  init.Vector3("rate_body_radps", &s.initial.rate_body_radps);
-  init.Number("r_fb", &s.initial.r_fb);
+  init.Vector3("position_m", &s.initial.position_m, Range::Any(), "m", "p_NH_N at t = 0 (default: h_d above the anchor)");
+  init.Vector3("euler_rad", &s.initial.euler_rad, Range::Closed(-4.0, 4.0), "rad", "Euler angles phi, theta, psi");
+  init.Vector3("velocity_body_mps", &s.initial.velocity_body_mps, Range::Any(), "m/s", "v_NH_H, body axes");
+  init.Vector3("rate_body_radps", &s.initial.rate_body_radps, Range::Any(), "rad/s", "w_NH_H, body axes");
+  init.Number("r_fb", &s.initial.r_fb, Range::Any(), "rad/s", "yaw-damper state");
   init.Finish();
 
-  ReadHelicopter(top.Child("helicopter"), &s.plant.heli);
+  ReadHelicopter(top.Child("helicopter"), &s.plant.heli, "");
   ReadShip(top.Child("ship"), &s.ship);
   ReadController(top.Child("controller"), &s);
   int seed = 1;
-  top.Integer("seed", &seed, 0, 2147483647);
+  top.Integer("seed", &seed, 0, 2147483647,
+              "the run's seed: every random draw comes from generators seeded from it, one per sensor");
   s.seed = static_cast<std::uint64_t>(seed);
-  ReadSensing(top.Child("sensing"), top.Child("estimation"), &s);
+  ReadSensing(top.Child("sensing"), top.Child("estimation"), sim, &s);
 
   YamlSection ol = top.Child("open_loop");
-  ol.String("inputs_csv", &s.open_loop_csv);
+  ol.String("inputs_csv", &s.open_loop_csv,
+            "drive the plant from a CSV t,a,b,dcol,dped,F (zero-order hold, relative to the scenario file), no controller");
   ol.Finish();
-  if (!s.open_loop_csv.empty()) {
+  if (!s.open_loop_csv.empty() && !ctx->describing()) {
     std::filesystem::path p(s.open_loop_csv);
     if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
     s.open_loop_csv = p.string();
@@ -379,22 +673,94 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   }
 
   YamlSection out = top.Child("output");
-  out.Number("rate_hz", &s.output_rate_hz, Range::Positive());
+  out.Number("rate_hz", &s.output_rate_hz, Range::PositiveUpTo(kMaxRateHz), "Hz",
+             "trajectory rows per second (its period a whole multiple of sim.dt_s)");
   out.Finish();
   YamlSection met = top.Child("metrics");
-  met.Number("settle_s", &s.settle_s, Range::NonNegative());
+  met.Number("settle_s", &s.settle_s, Range::Closed(0.0, kMaxDurationS), "s",
+             "the summary's tracking metrics are over t >= settle");
   met.Finish();
   top.Finish();
+  if (ctx->describing()) return s;
 
   // Integer schedule: every period a whole number of plant steps.
-  s.steps = static_cast<long long>(std::llround(s.sim.duration_s / s.sim.dt_s));
-  if (std::abs(s.steps * s.sim.dt_s - s.sim.duration_s) > 1e-9 * s.sim.duration_s) {
-    sim.FailAtKey("duration_s", "must be a whole multiple of sim.dt_s");
-  }
+  const double dt = s.sim.dt_s;
+  s.steps = TicksOf(sim, "duration_s", s.sim.duration_s, dt, 1, 1000000000000LL, sim);
   const YamlSection ctrl = top.Child("controller");
-  s.llc_every = TicksOf(ctrl, "dt_llc_s", s.dt_llc_s, s.sim.dt_s);
-  s.hlc_every = TicksOf(ctrl, "dt_hlc_s", s.dt_hlc_s, s.sim.dt_s);
-  s.output_every = TicksOf(out, "rate_hz", 1.0 / s.output_rate_hz, s.sim.dt_s);
+  s.llc_every = TicksOf(ctrl, "dt_llc_s", s.dt_llc_s, dt, 1, 1000000000000LL, sim);
+  s.hlc_every = TicksOf(ctrl, "dt_hlc_s", s.dt_hlc_s, dt, 1, 1000000000000LL, sim);
+  s.output_every = TicksOf(out, "rate_hz", 1.0 / s.output_rate_hz, dt, 1, 1000000000000LL, sim);
+  if (s.open_loop.empty()) {
+    CheckControllerModel(top, root, s);
+    // The controllers' own checks, so that a run never fails on its configuration.
+    try {
+      const LowLevelController llc(s.controller);
+      const HigherLevelController hlc(s.controller);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(top.Where(YAML::Node(), "controller") + ": controller: " + e.what());
+    }
+  }
+
+  // Settings that load but do nothing, or look like a mistake.
+  std::vector<std::string>& w = *ctx->warnings;
+  const auto warn = [&](const std::string& key, const std::string& what) {
+    w.push_back(KeyWhere(top, root, key) + ": " + key + ": " + what);
+  };
+  const auto longer = [&](const std::string& key, double period_s, const std::string& what) {
+    if (period_s > s.sim.duration_s) {
+      warn(key, NumberText(period_s) + " s is longer than sim.duration_s = " + NumberText(s.sim.duration_s) +
+                    " s: " + what);
+    }
+  };
+  if (s.open_loop.empty()) {
+    longer("controller.dt_llc_s", s.dt_llc_s, "the LLC updates once, at t = 0");
+    longer("controller.dt_hlc_s", s.dt_hlc_s, "the HLC updates once, at t = 0");
+    // Sensing and estimation keys only act on a measured run.
+    if (s.sensing.mode == SensingMode::kTruth) {
+      for (const std::string& k : ctx->given) {
+        if ((k.starts_with("sensing.") && k != "sensing.mode") || k.starts_with("estimation.")) {
+          warn(k, "has no effect with sensing.mode truth (the controller reads the true state)");
+        }
+      }
+    }
+  } else {
+    for (const std::string& k : ctx->given) {
+      if (k.starts_with("controller.") || k.starts_with("sensing.") || k.starts_with("estimation.")) {
+        warn(k, "has no effect in an open-loop run (open_loop.inputs_csv drives the plant)");
+      }
+    }
+  }
+  longer("output.rate_hz", 1.0 / s.output_rate_hz, "the trajectory has one row");
+  if (s.settle_s >= s.sim.duration_s) {
+    warn("metrics.settle_s", "is not before the end of the run: the settled metrics have no sample");
+  }
+  return s;
+}
+
+// The file's name as text that is safe in messages and JSON (invalid UTF-8 escaped).
+std::string SafeName(const std::string& s) {
+  return IsValidUtf8(s) ? s : Quoted(s, 1000).substr(1, Quoted(s, 1000).size() - 2);
+}
+
+}  // namespace
+
+Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
+                          const std::string& base_dir, const std::string& name,
+                          const std::vector<std::string>& overrides) {
+  YamlContext ctx;
+  ctx.file = SafeName(file);
+  std::vector<std::string> warnings;
+  ctx.warnings = &warnings;
+  YAML::Node root = ParseDocument(yaml, ctx.file);
+  if (!overrides.empty()) {
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap()) throw ConfigError(ctx.file + ": expected a mapping of keys at the top");
+    for (const std::string& kv : overrides) ApplyOverride(root, kv, &ctx);
+  }
+  Scenario s = ReadScenario(root, &ctx, base_dir);
+  if (s.name.empty()) s.name = SafeName(name);
+  s.source = ctx.file;
+  s.warnings = std::move(warnings);
   return s;
 }
 
@@ -403,16 +769,48 @@ Scenario LoadScenario(const std::string& arg, const std::vector<std::string>& ov
     if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name, overrides);
   }
   const std::filesystem::path path(arg);
-  std::ifstream in(path);
-  if (!in) {
+  const std::string shown = SafeName(arg);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(shown + ": is a folder, not a scenario file");
+  }
+  if (!std::filesystem::exists(path, ec)) {
     std::string names;
     for (const BuiltinScenario& b : BuiltinScenarios()) names += (names.empty() ? "" : ", ") + b.name;
-    throw ConfigError(arg + ": no such scenario file, nor a built-in scenario (" + names + ")");
+    throw ConfigError(shown + ": no such scenario file, nor a built-in scenario (" + names + ")");
   }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(shown + ": cannot read the scenario file: " + std::strerror(errno));
   std::stringstream text;
   text << in.rdbuf();
-  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string(),
-                          overrides);
+  if (in.bad()) throw ConfigError(shown + ": cannot read the scenario file");
+  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string(), overrides);
+}
+
+KeyCatalog DescribeScenarioKeys() {
+  KeyCatalog keys;
+  YamlContext ctx;
+  ctx.file = "<keys>";
+  ctx.catalog = &keys;
+  std::vector<std::string> warnings;
+  ctx.warnings = &warnings;
+  ReadScenario(YAML::Node(), &ctx, "");
+  return keys;
+}
+
+std::string KeyCatalogMarkdown(const KeyCatalog& keys) {
+  // Pipes inside a cell would split it.
+  const auto cell = [](const std::string& s) {
+    std::string out;
+    for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  };
+  std::string md = "| key | kind | unit | default | accepted | meaning |\n|---|---|---|---|---|---|\n";
+  for (const KeyInfo& k : keys) {
+    md += "| `" + k.path + "` | " + cell(k.kind) + " | " + cell(k.unit) + " | " + cell(k.fallback) + " | " +
+          cell(k.range) + " | " + cell(k.meaning) + " |\n";
+  }
+  return md;
 }
 
 StateVec InitialState(const Scenario& s) {

@@ -18,7 +18,7 @@ namespace tl {
 
 struct SimParams {
   double duration_s = 20.0;
-  double dt_s = 0.01;              // plant integration step (RK4)
+  double dt_s = 0.02;              // plant integration step (RK4); the paper's dT_L
   double max_excursion_m = 50.0;   // distance from the anchor that stops the run
   double max_att_err_deg = 90.0;   // attitude error from the deck that stops the run
   double min_height_m = 0.3;       // CoM height above the anchor that stops it (deck strike) [decision]
@@ -56,15 +56,19 @@ struct Scenario {
   ControllerParams controller;
   std::uint64_t seed = 1;   // the run's seed: every random draw derives from it
   SensingConfig sensing;
-  double dt_llc_s = 0.01, dt_hlc_s = 0.01;
+  double dt_llc_s = 0.02, dt_hlc_s = 0.02;  // controller periods (the paper's dT_L)
   std::string open_loop_csv;          // non-empty: open-loop run from this file
   std::vector<InputSample> open_loop; // its rows
   double output_rate_hz = 50.0;
   double settle_s = 4.0;
   // Integer tick counts derived from the periods (validated to divide exactly).
   long long steps = 0, llc_every = 1, hlc_every = 1, output_every = 1;
+  // Settings that load but have no effect (or look like a mistake), one line each,
+  // "file:line: key: what"; the command line prints them and summary.json lists them.
+  std::vector<std::string> warnings;
 };
 
+// Defaults: a scenario with no keys is the paper's case (the built-in `paper`).
 // Parses YAML text; `file` names it in errors, `base_dir` resolves relative paths.
 // Each override "dotted.key=VALUE" (VALUE in YAML: 3, [0, 0, 1], paper) replaces or adds
 // that key before validation, so it is checked exactly like the file.
@@ -74,6 +78,11 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
 // A built-in name (see BuiltinScenarios) or a path to a YAML file.
 Scenario LoadScenario(const std::string& name_or_path,
                       const std::vector<std::string>& overrides = {});
+// Every scenario key, declared by the loader itself (name, kind, unit, range, default,
+// meaning), in the order the loader reads them: `tetherland keys` and docs/keys.md.
+KeyCatalog DescribeScenarioKeys();
+// The catalog as the Markdown table of docs/keys.md.
+std::string KeyCatalogMarkdown(const KeyCatalog& keys);
 // The starting state (13-vector) of a scenario.
 StateVec InitialState(const Scenario& s);
 

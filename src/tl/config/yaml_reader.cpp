@@ -1,44 +1,161 @@
 #include "tl/config/yaml_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 namespace tl {
 
 namespace {
+
+// Escapes s for an error line (see Quoted), without the quotes.
+std::string Escaped(std::string_view s, size_t max_chars) {
+  std::string out;
+  size_t shown = 0;
+  for (unsigned char c : s) {
+    if (shown == max_chars) {
+      out += "...";
+      break;
+    }
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c >= 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+    ++shown;
+  }
+  return out;
+}
+
+// True for a scalar that YAML types as a number: plain (untagged) or tagged !!int/!!float.
+bool NumericTag(const YAML::Node& n) {
+  const std::string& t = n.Tag();
+  return t == "?" || t == "tag:yaml.org,2002:int" || t == "tag:yaml.org,2002:float";
+}
+
+bool BoolTag(const YAML::Node& n) { return n.Tag() == "?" || n.Tag() == "tag:yaml.org,2002:bool"; }
+
 std::string Describe(const YAML::Node& n) {
-  if (n.IsScalar()) return (n.Tag() == "!" ? "the quoted string '" : "'") + n.Scalar() + "'";
+  if (n.IsScalar()) {
+    if (n.Tag() == "!") return "the quoted string " + Quoted(n.Scalar());
+    if (n.Tag() != "?") return Quoted(n.Scalar()) + " tagged " + Quoted(n.Tag(), 30);
+    return Quoted(n.Scalar());
+  }
   if (n.IsSequence()) return "a list of " + std::to_string(n.size());
   if (n.IsMap()) return "a mapping";
   return "nothing";
 }
 
 std::string RangeText(const Range& r) {
-  std::ostringstream s;
-  if (r.hi >= 1e300) {
-    s << (r.lo_open ? "> " : ">= ") << r.lo;
-  } else {
-    s << "in " << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
-  }
-  return s.str();
+  if (r.lo <= -Range::kBig && r.hi >= Range::kBig) return "any finite number";
+  if (r.hi >= Range::kBig) return (r.lo_open ? "> " : ">= ") + NumberText(r.lo);
+  return std::string("in ") + (r.lo_open ? "(" : "[") + NumberText(r.lo) + ", " + NumberText(r.hi) + "]";
 }
+
+// A default value for the catalog: 6 significant digits.
+std::string ShortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string ListText(const double* v, int n) {
+  bool same = true;
+  for (int i = 1; i < n; ++i) same = same && v[i] == v[0];
+  if (same) return ShortNumber(v[0]);
+  std::string s = "[";
+  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + ShortNumber(v[i]);
+  return s + "]";
+}
+
 }  // namespace
 
-YamlSection::YamlSection(const YAML::Node& node, std::string path, const std::string* file)
-    : node_(node), path_(std::move(path)), file_(file) {
+std::string Quoted(std::string_view s, size_t max_chars) { return "'" + Escaped(s, max_chars) + "'"; }
+
+bool IsValidUtf8(std::string_view s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    // Lead byte: the number of continuation bytes and the code point's first bits.
+    size_t n = 0;
+    unsigned cp = 0;
+    if ((c >> 5) == 0x6) {
+      n = 1, cp = c & 0x1Fu;
+    } else if ((c >> 4) == 0xE) {
+      n = 2, cp = c & 0x0Fu;
+    } else if ((c >> 3) == 0x1E) {
+      n = 3, cp = c & 0x07u;
+    } else {
+      return false;
+    }
+    if (i + n >= s.size()) return false;
+    for (size_t k = 1; k <= n; ++k) {
+      const unsigned char d = static_cast<unsigned char>(s[i + k]);
+      if ((d >> 6) != 0x2) return false;
+      cp = (cp << 6) | (d & 0x3Fu);
+    }
+    // Overlong forms, surrogates and values past U+10FFFF.
+    if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+        (cp >= 0xD800 && cp <= 0xDFFF)) {
+      return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+std::string NumberText(double v) {
+  char buf[40];
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+  }
+  return buf;
+}
+
+size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+YamlSection::YamlSection(const YAML::Node& node, std::string path, YamlContext* ctx)
+    : node_(node), path_(std::move(path)), ctx_(ctx) {
   if (node_ && !node_.IsNull() && !node_.IsMap()) {
     Fail(node_, path_, "expected a mapping of keys, got " + Describe(node_));
   }
-  // yaml-cpp keeps repeated keys; a strict reader refuses them.
-  if (node_.IsMap()) {
-    std::set<std::string> seen;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.Scalar();
-      if (!seen.insert(k).second) {
-        const int first = KeyNode(k.c_str()).Mark().line + 1;
-        Fail(kv.first, KeyPath(k), "duplicate key (first given at line " + std::to_string(first) + ")");
-      }
+  if (!node_.IsMap()) return;
+  // Keys are plain names; yaml-cpp keeps repeated keys, a strict reader refuses them.
+  std::set<std::string> seen;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) {
+      Fail(kv.first, path_, "a key must be a plain name, got " + Describe(kv.first) + " as a key");
+    }
+    const std::string& k = kv.first.Scalar();
+    if (!seen.insert(k).second) {
+      const int first = KeyNode(k.c_str()).Mark().line + 1;
+      Fail(kv.first, KeyPath(k), "duplicate key (first given at line " + std::to_string(first) + ")");
     }
   }
 }
@@ -52,120 +169,189 @@ YAML::Node YamlSection::KeyNode(const char* key) const {
   return YAML::Node();
 }
 
+bool YamlSection::Has(const char* key) const {
+  if (!node_.IsMap()) return false;
+  for (const auto& kv : node_) {
+    if (kv.first.Scalar() == key) return true;
+  }
+  return false;
+}
+
+std::string YamlSection::Where(const YAML::Node& at, const std::string& key) const {
+  // A key set by --set (or inside a section set by --set) is named by that argument.
+  for (const auto& [k, arg] : ctx_->overrides) {
+    if (key == k || key.starts_with(k + ".") || key.starts_with(k + "[")) return "--set " + Quoted(arg, 80);
+  }
+  std::string where = ctx_->file.empty() ? "<scenario>" : Escaped(ctx_->file, 200);
+  if (at && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
+  return where;
+}
+
+void YamlSection::Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+  std::string msg = Where(at, key) + ": " + (key.empty() ? "" : Escaped(key, 120) + ": ") + what;
+  // One line whatever was echoed.
+  std::string line;
+  for (char c : msg) line += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+  throw ConfigError(line);
+}
+
 void YamlSection::FailAtKey(const char* key, const std::string& what) const {
   Fail(KeyNode(key), KeyPath(key), what);
 }
 
-void YamlSection::Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
-  std::string where = *file_;
-  if (at && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
-  throw ConfigError(where + ": " + (key.empty() ? "" : key + ": ") + what);
+void YamlSection::Warn(const char* key, const std::string& what) const {
+  if (ctx_->warnings == nullptr) return;
+  const std::string k = key[0] == '\0' ? path_ : KeyPath(key);
+  ctx_->warnings->push_back(Where(key[0] == '\0' ? node_ : KeyNode(key), k) + ": " + k + ": " + what);
 }
 
-bool YamlSection::Has(const char* key) const { return node_.IsMap() && node_[key]; }
+void YamlSection::Declare(const char* key, std::string_view kind, std::string_view unit,
+                          std::string range, std::string fallback, std::string_view meaning) {
+  known_.emplace_back(key);
+  if (Has(key)) ctx_->given.insert(KeyPath(key));
+  if (ctx_->catalog != nullptr) {
+    ctx_->catalog->push_back({KeyPath(key), std::string(kind), std::string(unit), std::move(range),
+                              std::move(fallback), std::string(meaning)});
+  }
+}
 
 double YamlSection::ToNumber(const YAML::Node& n, const YAML::Node& at, const std::string& key,
                              Range r) const {
-  // A quoted scalar is a string in YAML, even when it spells a number.
-  if (!n.IsScalar() || n.Tag() == "!") Fail(at, key, "expected a number, got " + Describe(n));
-  const std::string& s = n.Scalar();
+  // Only a plain scalar (or one tagged !!int / !!float) is a number: a quoted or
+  // !!str-tagged scalar is a string, in a file and in --set alike.
+  if (!n.IsScalar() || !NumericTag(n)) Fail(at, key, "expected a number, got " + Describe(n));
+  std::string_view s = n.Scalar();
+  if (s.starts_with('+')) s.remove_prefix(1);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) {
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v) || s.empty()) {
     Fail(at, key, "expected a number, got " + Describe(n));
   }
   const bool low = r.lo_open ? v <= r.lo : v < r.lo;
-  if (low || v > r.hi) Fail(at, key, "value " + s + " out of range: must be " + RangeText(r));
+  if (low || v > r.hi) Fail(at, key, "value " + Quoted(n.Scalar()) + " out of range: must be " + RangeText(r));
   return v;
 }
 
-void YamlSection::Number(const char* key, double* out, Range range) {
-  known_.insert(key);
+void YamlSection::Number(const char* key, double* out, Range range, std::string_view unit,
+                         std::string_view meaning) {
+  Declare(key, "number", unit, RangeText(range), ShortNumber(*out), meaning);
   if (Has(key)) *out = ToNumber(node_[key], KeyNode(key), KeyPath(key), range);
 }
 
-void YamlSection::Integer(const char* key, int* out, int lo, int hi) {
-  known_.insert(key);
+void YamlSection::Scaled(const char* key, double* out_si, double to_si, Range range,
+                         std::string_view unit, std::string_view meaning) {
+  double v = *out_si / to_si;
+  Declare(key, "number", unit, RangeText(range), ShortNumber(v), meaning);
+  if (Has(key)) *out_si = ToNumber(node_[key], KeyNode(key), KeyPath(key), range) * to_si;
+}
+
+void YamlSection::Integer(const char* key, int* out, int lo, int hi, std::string_view meaning) {
+  const Range r = Range::Closed(lo, hi);
+  Declare(key, "integer", "1", RangeText(r), std::to_string(*out), meaning);
   if (!Has(key)) return;
-  const double v = ToNumber(node_[key], KeyNode(key), KeyPath(key), Range::Closed(lo, hi));
+  const double v = ToNumber(node_[key], KeyNode(key), KeyPath(key), r);
   if (v != std::floor(v)) FailAtKey(key, "expected a whole number, got " + Describe(node_[key]));
   *out = static_cast<int>(v);
 }
 
-void YamlSection::Boolean(const char* key, bool* out) {
-  known_.insert(key);
+void YamlSection::Boolean(const char* key, bool* out, std::string_view meaning) {
+  Declare(key, "true|false", "", "true, false", *out ? "true" : "false", meaning);
   if (!Has(key)) return;
   const YAML::Node n = node_[key];
-  if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) {
+  if (n.IsScalar() && BoolTag(n) && (n.Scalar() == "true" || n.Scalar() == "false")) {
     *out = n.Scalar() == "true";
   } else {
     FailAtKey(key, "expected true or false, got " + Describe(n));
   }
 }
 
-void YamlSection::String(const char* key, std::string* out) {
-  known_.insert(key);
+void YamlSection::String(const char* key, std::string* out, std::string_view meaning) {
+  Declare(key, "string", "", "text (UTF-8)", out->empty() ? "(none)" : *out, meaning);
   if (!Has(key)) return;
   const YAML::Node n = node_[key];
   if (!n.IsScalar()) FailAtKey(key, "expected a string, got " + Describe(n));
+  if (!IsValidUtf8(n.Scalar())) FailAtKey(key, "not valid UTF-8: " + Quoted(n.Scalar()));
   *out = n.Scalar();
 }
 
-void YamlSection::Choice(const char* key, std::string* out, std::initializer_list<const char*> options) {
-  std::string v = *out;
-  String(key, &v);
+void YamlSection::Choice(const char* key, std::string* out, std::initializer_list<const char*> options,
+                         std::string_view meaning) {
   std::string list;
+  for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
+  Declare(key, "choice", "", list, *out, meaning);
+  if (!Has(key)) return;
+  const YAML::Node n = node_[key];
+  if (!n.IsScalar()) FailAtKey(key, "expected one of " + list + ", got " + Describe(n));
   for (const char* o : options) {
-    if (v == o) {
-      *out = v;
+    if (n.Scalar() == o) {
+      *out = o;
       return;
     }
-    list += (list.empty() ? "" : ", ") + std::string(o);
   }
-  FailAtKey(key, "'" + v + "' is not one of: " + list);
+  FailAtKey(key, Quoted(n.Scalar()) + " is not one of: " + list);
 }
 
-void YamlSection::Vector3(const char* key, Vec3* out, Range range) {
-  known_.insert(key);
+void YamlSection::Vector3(const char* key, Vec3* out, Range range, std::string_view unit,
+                          std::string_view meaning) {
+  Declare(key, "3 numbers", unit, RangeText(range), ListText(out->data(), 3), meaning);
   if (!Has(key)) return;
   const YAML::Node n = node_[key];
   if (!n.IsSequence() || n.size() != 3) FailAtKey(key, "expected a list of 3 numbers, got " + Describe(n));
   for (int i = 0; i < 3; ++i) (*out)[i] = ToNumber(n[i], n[i], KeyPath(key), range);
 }
 
-void YamlSection::Numbers(const char* key, double* out, int n, Range range) {
-  known_.insert(key);
+void YamlSection::Numbers(const char* key, double* out, int n, Range range, std::string_view unit,
+                          std::string_view meaning, double to_si) {
+  std::vector<double> shown(out, out + n);
+  for (double& v : shown) v /= to_si;
+  Declare(key, n == 1 ? "number" : "number or " + std::to_string(n) + " numbers", unit, RangeText(range),
+          ListText(shown.data(), n), meaning);
   if (!Has(key)) return;
   const YAML::Node v = node_[key];
   if (v.IsScalar()) {
     const double x = ToNumber(v, KeyNode(key), KeyPath(key), range);
-    for (int i = 0; i < n; ++i) out[i] = x;
+    for (int i = 0; i < n; ++i) out[i] = x * to_si;
     return;
   }
   if (!v.IsSequence() || static_cast<int>(v.size()) != n) {
     FailAtKey(key, "expected a number or a list of " + std::to_string(n) + " numbers, got " + Describe(v));
   }
-  for (int i = 0; i < n; ++i) out[i] = ToNumber(v[i], v[i], KeyPath(key), range);
+  for (int i = 0; i < n; ++i) out[i] = ToNumber(v[i], v[i], KeyPath(key), range) * to_si;
 }
 
-YamlSection YamlSection::Child(const char* key) {
-  known_.insert(key);
-  return YamlSection(Has(key) ? node_[key] : YAML::Node(), KeyPath(key), file_);
-}
-
-YAML::Node YamlSection::List(const char* key) {
-  known_.insert(key);
+YAML::Node YamlSection::List(const char* key, std::string_view kind, std::string_view unit,
+                             std::string_view fallback, std::string_view meaning) {
+  Declare(key, kind, unit, "", std::string(fallback), meaning);
   if (!Has(key)) return YAML::Node();
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) FailAtKey(key, "expected a list, got " + Describe(n));
   return n;
 }
 
+YamlSection YamlSection::Child(const char* key) {
+  known_.emplace_back(key);
+  return YamlSection(Has(key) ? node_[key] : YAML::Node(), KeyPath(key), ctx_);
+}
+
 void YamlSection::Finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
-    if (!known_.count(k)) Fail(kv.first, KeyPath(k), "unknown key");
+    const std::string& k = kv.first.Scalar();
+    if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
+    // The valid keys here, the closest to what was written first.
+    std::vector<std::string> valid = known_;
+    std::stable_sort(valid.begin(), valid.end(), [&](const std::string& a, const std::string& b) {
+      return EditDistance(k, a) < EditDistance(k, b);
+    });
+    std::string what = "unknown key";
+    if (!valid.empty() && EditDistance(k, valid[0]) <= std::max<size_t>(2, valid[0].size() / 3)) {
+      what += "; did you mean " + KeyPath(valid[0]) + "?";
+    }
+    std::string list;
+    for (size_t i = 0; i < valid.size() && i < 16; ++i) list += (i ? ", " : "") + valid[i];
+    if (valid.size() > 16) list += ", ... (" + std::to_string(valid.size() - 16) + " more)";
+    what += " Valid keys" + (path_.empty() ? std::string(" at the top") : " in " + path_) + ": " + list;
+    Fail(kv.first, KeyPath(k), what);
   }
 }
 

@@ -178,15 +178,17 @@ void CsvTrajectoryWriter::Flush() {
   end_ = buf_.data();
 }
 
-bool CsvTrajectoryWriter::Commit() {
+bool CsvTrajectoryWriter::Close() {
+  if (f_ == nullptr) return false;
   Flush();
   const bool ok = !write_failed_ && std::fclose(f_) == 0;
   f_ = nullptr;
-  if (!ok) {
-    std::remove(tmp_path_.c_str());
-    return false;
-  }
-  return std::rename(tmp_path_.c_str(), final_path_.c_str()) == 0;
+  if (!ok) std::remove(tmp_path_.c_str());
+  return ok;
+}
+
+bool CsvTrajectoryWriter::Commit() {
+  return Close() && std::rename(tmp_path_.c_str(), final_path_.c_str()) == 0;
 }
 
 bool WriteFileAtomically(const std::string& path, const std::string& text) {

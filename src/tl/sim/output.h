@@ -50,6 +50,11 @@ class CsvTrajectoryWriter : public TrajectorySink {
   void Add(const LogRow& row) override;
   // Flushes and renames to trajectory.csv; false on an I/O error.
   bool Commit();
+  // Flushes and closes DIR/trajectory.csv.partial without renaming it, for a caller that
+  // commits several files together; false on an I/O error (the file is then removed).
+  bool Close();
+  const std::string& tmp_path() const { return tmp_path_; }
+  const std::string& final_path() const { return final_path_; }
 
  private:
   void Flush();

@@ -414,7 +414,10 @@ std::string SummaryJson(const Scenario& s, const RunResult& r) {
                  {"tension_max_N", lim.tension_max_N}};
   j["h_d_m"] = s.controller.h_d_m;
   j["r_hc_m"] = {s.plant.heli.r_HC_H[0], s.plant.heli.r_HC_H[1], s.plant.heli.r_HC_H[2]};
-  return j.dump(2) + "\n";
+  // The loader's warnings (settings with no effect), one line each.
+  j["warnings"] = s.warnings;
+  // Text from the user is valid UTF-8 (the loader checks it); replace, never throw.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace tl
