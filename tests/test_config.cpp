@@ -855,6 +855,9 @@ TEST(Hardening, SettingsWithNoEffectAreRefusedOrWarned) {
   EXPECT_TRUE(has(w, "controller.dt_hlc_s: 30 s is longer than sim.duration_s = 20 s"));
   w = warnings("controller:\n  xy_hold:\n    kp_per_s2: 1\n");
   EXPECT_TRUE(has(w, "scen.yaml:3: controller.xy_hold.kp_per_s2: has no effect: the x/y hold is off"));
+  w = warnings("helicopter:\n  tau_f: 0.05\n  Ab: -0.2\n");
+  EXPECT_TRUE(has(w, "scen.yaml:2: helicopter.tau_f: has no effect: the plant takes the rotor response"));
+  EXPECT_TRUE(has(w, "scen.yaml:3: helicopter.Ab: has no effect"));
   w = warnings("metrics:\n  settle_s: 25\n");
   EXPECT_TRUE(has(w, "metrics.settle_s: is not before the end of the run"));
   for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {

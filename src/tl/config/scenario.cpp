@@ -351,6 +351,15 @@ void ReadHelicopter(YamlSection sec, HelicopterParams* p, const std::string& who
   }
   sec.Vector3("r_hc_m", &p->r_HC_H, Range::Closed(-10.0, 10.0), "m",
               whose + "cable attachment from the CoM, body axes [decision]");
+  // The rotor-flapping and stabilizer-bar data are not in the quasi-static plant (E1).
+  for (const HeliKey& k : kHeliKeys) {
+    if (std::string_view(k.meaning).find("unused") != std::string_view::npos ||
+        (std::string_view(k.name).starts_with("tau") && std::string_view(k.name).size() == 4)) {
+      if (sec.Has(k.name)) {
+        sec.Warn(k.name, "has no effect: the plant takes the rotor response as instantaneous (E1) and does not use it");
+      }
+    }
+  }
   // An alias and its name given together would silently pick one.
   if (sec.Has("tau_f") && sec.Has("tauf")) sec.FailAtKey("tauf", "give tau_f or its alias tauf, not both");
   if (sec.Has("tau_s") && sec.Has("taus")) sec.FailAtKey("taus", "give tau_s or its alias taus, not both");
