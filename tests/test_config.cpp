@@ -837,7 +837,7 @@ TEST(Hardening, AnEmptyScenarioIsThePapersCase) {
 TEST(Hardening, SettingsWithNoEffectAreRefusedOrWarned) {
   ExpectBad("ship:\n  kind: multisine\n", 2, "ship.kind", "no components");
   ExpectBad("ship:\n  kind: multisine\n  multisine:\n    roll:\n      - {amp: 5, freq_hz: 0.1}\n", 5,
-            "ship.multisine.roll[0].amp", "out of range");
+            "ship.multisine.roll[0].amp", "5 rad is more than pi/2: angles are in radians (5 deg would be 0.0872665 rad)");
   const auto warnings = [](const std::string& yaml, const std::vector<std::string>& sets = {}) {
     return tl::LoadScenarioText(yaml, kFile, "", "t", sets).warnings;
   };

@@ -94,12 +94,14 @@ void ReadSensor(YamlSection sec, const std::string& u, double to_si, double dt_s
                         const std::string& unit, const std::string& meaning) {
     sec.Numbers(key.c_str(), v->data(), N, r, unit, meaning, to_si);
   };
+  // The unit as written in the keys' suffix (degps, mps), as shown in the key table.
+  const std::string shown = u == "degps" ? "deg/s" : u == "mps" ? "m/s" : u;
   const std::string per = N == 1 ? "" : " (a number for every component or a list of " + std::to_string(N) + ")";
-  read("sigma_" + u, &p->sigma, Range::NonNegative(), u, "white noise, 1 sigma" + per);
-  read("bias_" + u, &p->bias, Range::Any(), u, "constant bias" + per);
+  read("sigma_" + u, &p->sigma, Range::NonNegative(), shown, "white noise, 1 sigma" + per);
+  read("bias_" + u, &p->bias, Range::Any(), shown, "constant bias" + per);
   read("bias_walk_" + u + "_per_sqrt_s", &p->bias_walk_sigma_per_sqrt_s, Range::NonNegative(),
-       u + "/sqrt(s)", "bias random walk" + per);
-  read("quantum_" + u, &p->quantum, Range::NonNegative(), u, "quantization step, 0 for none" + per);
+       shown + "/sqrt(s)", "bias random walk" + per);
+  read("quantum_" + u, &p->quantum, Range::NonNegative(), shown, "quantization step, 0 for none" + per);
   sec.Number("dropout_prob", &p->dropout_prob, Range::Closed(0.0, 1.0), "1", "probability that a sample is lost");
   sec.Boolean("ideal", &p->ideal, "this sensor exact: the true value every step");
   // Scripted dropout windows [start_s, end_s), on the measurement time.
@@ -388,8 +390,12 @@ void ReadShip(YamlSection sec, DeckMotionParams* ship) {
       const std::string at = ms.KeyPath(dof) + (sec.describing() ? "[]" : "[" + std::to_string(i) + "]");
       YamlSection term(sec.describing() ? YAML::Node() : list[i], at, &sec.context());
       SineTerm st;
-      term.Number("amp", &st.amp, angle ? Range::Closed(-std::numbers::pi / 2, std::numbers::pi / 2) : Range::Any(),
-                  angle ? "rad" : "m", "amplitude" + std::string(angle ? " (radians, at most pi/2)" : ""));
+      term.Number("amp", &st.amp, Range::Any(), angle ? "rad" : "m",
+                  "amplitude" + std::string(angle ? " (radians, at most pi/2)" : ""));
+      if (angle && std::abs(st.amp) > std::numbers::pi / 2) {
+        term.FailAtKey("amp", NumberText(st.amp) + " rad is more than pi/2: angles are in radians (" +
+                                  NumberText(st.amp) + " deg would be " + NumberText(st.amp * kRadPerDeg) + " rad)");
+      }
       term.Number("freq_hz", &st.freq_hz, Range::Closed(0.0, kMaxRateHz), "Hz", "frequency");
       term.Number("phase_rad", &st.phase_rad, Range::Any(), "rad", "phase");
       term.Finish();
