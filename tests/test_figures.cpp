@@ -1,9 +1,13 @@
 // `tetherland plot` and `tetherland report` on real runs, through the command line: the
-// three figures are images of the expected size and not blank, the report stays small,
-// bad input exits 2 with one line naming the file.
+// three figures are images of the expected size and not blank, the helicopter is drawn
+// apart from its references, a diverged run is marked and a measured run shows its
+// estimated deck, the report stays under 5 MB for any length, bad input exits 2 with one
+// line naming the file.
 #include <png.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -11,9 +15,13 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_runner.h"
 #include "temp_dir.h"
 #include "tl/analysis/figures.h"
+#include "tl/analysis/report.h"
+#include "tl/analysis/run_data.h"
 
 namespace fs = std::filesystem;
 
@@ -109,14 +117,218 @@ TEST_F(PaperRun, ReportIsOneSelfContainedFile) {
   EXPECT_FALSE(fs::exists(Out() + "/report.html.partial"));
 }
 
-TEST(Report, SixtySecondsAtFiftyHertzStaysUnderFiveMegabytes) {
+// The page's data inside report.html (the JSON in its data element).
+nlohmann::json PageData(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"tl-data\">";
+  const size_t from = html.find(open);
+  const size_t to = html.find("</script>", from);
+  if (from == std::string::npos || to == std::string::npos) return nullptr;
+  return nlohmann::json::parse(html.substr(from + open.size(), to - from - open.size()));
+}
+
+// A paper run of duration_s at 50 Hz: its report stays under 5 MB (a 300 s one was 9 MB
+// before the page was decimated), the page draws at most kReportMaxFrames frames and says
+// how many of how many rows, and the CSV keeps every row.
+void ExpectReportUnderFiveMegabytes(int duration_s) {
   TempDir d;
-  const std::string out = (d.path() / "r60").string();
-  ASSERT_EQ(RunCli({"run", "paper", "--set", "sim.duration_s=60", "--out", out}, d.path()).rc, 0);
+  const std::string out = (d.path() / "long").string();
+  ASSERT_EQ(RunCli({"run", "paper", "--set", "sim.duration_s=" + std::to_string(duration_s),
+                    "--out", out},
+                   d.path())
+                .rc,
+            0);
   ASSERT_EQ(RunCli({"report", out}, d.path()).rc, 0);
   const auto bytes = fs::file_size(out + "/report.html");
-  EXPECT_LT(bytes, 5'000'000u);
-  EXPECT_GT(bytes, 1'000'000u);  // 3001 rows of 29 columns are in it
+  EXPECT_LT(bytes, 5'000'000u) << duration_s << " s";
+  const nlohmann::json data = PageData(ReadFile(out + "/report.html"));
+  ASSERT_TRUE(data.is_object());
+  const nlohmann::json& run = data["runs"][0];
+  const size_t rows = static_cast<size_t>(duration_s) * 50 + 1;
+  const tl::RunData csv = tl::LoadRun(out);
+  EXPECT_EQ(csv.rows(), rows) << "trajectory.csv is never decimated";
+  EXPECT_EQ(run["rows_total"], rows);
+  const size_t frames = tl::ReportFrameRows(rows, csv.names.size()).size();
+  EXPECT_LE(frames, tl::kReportMaxFrames);
+  EXPECT_EQ(run["frame_rows"].size(), frames);
+  EXPECT_EQ(run["columns"]["t"].size(), frames);
+  EXPECT_EQ(run["frame_rows"].back(), rows - 1);
+  EXPECT_FALSE(run["peaks"].empty());
+}
+
+TEST(Report, ThreeHundredSecondsStaysUnderFiveMegabytes) { ExpectReportUnderFiveMegabytes(300); }
+
+TEST(Report, ThreeThousandSecondsStaysUnderFiveMegabytes) { ExpectReportUnderFiveMegabytes(3000); }
+
+// The plots of a decimated page keep every peak: for each column, the largest and smallest
+// value over the frames and the peaks are the CSV's.
+TEST(Report, DecimatedPageKeepsEveryColumnsExtremes) {
+  TempDir d;
+  const std::string out = (d.path() / "long").string();
+  ASSERT_EQ(RunCli({"run", "paper", "--set", "sim.duration_s=300", "--out", out}, d.path()).rc, 0);
+  const tl::RunData csv = tl::LoadRun(out);
+  const nlohmann::json run = nlohmann::json::parse(tl::ReportDataJson({csv}))["runs"][0];
+  for (size_t c = 0; c < csv.names.size(); ++c) {
+    const std::string& name = csv.names[c];
+    double lo = INFINITY, hi = -INFINITY, page_lo = INFINITY, page_hi = -INFINITY;
+    for (double v : csv.columns[c]) {
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    if (!std::isfinite(lo)) continue;  // all nan: nothing to plot
+    const auto take = [&](const nlohmann::json& values) {
+      for (const auto& v : values) {
+        if (v.is_number()) page_lo = std::min(page_lo, v.get<double>()), page_hi = std::max(page_hi, v.get<double>());
+      }
+    };
+    take(run["columns"][name]);
+    if (run["peaks"].contains(name)) take(run["peaks"][name]["v"]);
+    EXPECT_EQ(page_lo, lo) << name;
+    EXPECT_EQ(page_hi, hi) << name;
+  }
+}
+
+// A run that diverges (the autopilot's roll inertia a tenth of the plant's: control is
+// lost after about 1.8 s).
+class DivergedRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    const auto r = RunCli({"run", "paper", "--set", "controller.model.Ixx=0.3", "--out", Out()},
+                          dir_->path());
+    ASSERT_EQ(r.rc, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string Out() { return (dir_->path() / "diverged").string(); }
+  static TempDir* dir_;
+};
+TempDir* DivergedRun::dir_ = nullptr;
+
+TEST_F(DivergedRun, EveryFigureHasTheAlertAndEveryPanelTheStopMarker) {
+  const tl::RunData run = tl::LoadRun(Out());
+  ASSERT_TRUE(run.diverged());
+  ASSERT_TRUE(run.sim_time_s.has_value());
+  ASSERT_FALSE(run.reason.empty());
+  EXPECT_LT(*run.sim_time_s, 19.0);  // it did stop early
+  const std::vector<tl::FigurePlan> figures = tl::PlanFigures(run);
+  ASSERT_EQ(figures.size(), 3u);
+  for (const tl::FigurePlan& f : figures) {
+    EXPECT_EQ(f.alert, "diverged: " + run.reason) << f.stem;
+    EXPECT_GE(f.t1_s, *run.sim_time_s) << f.stem;
+    for (const tl::FigurePanel& p : f.panels) {
+      const auto stop = std::find_if(p.markers.begin(), p.markers.end(), [](const tl::FigureMarker& m) {
+        return m.kind == tl::FigureMarker::Kind::kStop;
+      });
+      ASSERT_NE(stop, p.markers.end()) << f.stem << ": " << p.y_label;
+      EXPECT_EQ(stop->t_s, *run.sim_time_s);
+    }
+  }
+}
+
+// Pixels of img close to colour (r, g, b), per column of the image.
+std::vector<int> ColourColumns(const Image& img, int r, int g, int b) {
+  std::vector<int> count(img.width, 0);
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const unsigned char* p = &img.rgb[3 * (static_cast<size_t>(y) * img.width + x)];
+      if (std::abs(p[0] - r) + std::abs(p[1] - g) + std::abs(p[2] - b) < 60) ++count[x];
+    }
+  }
+  return count;
+}
+
+TEST_F(DivergedRun, InputsFigureShowsARedStopLineThatAnOkRunHasNot) {
+  // Fig. 5 draws nothing else in red: a red vertical line shows as one image column with
+  // many red pixels (five panels of about 150 px each).
+  TempDir ok_dir;
+  const std::string ok = (ok_dir.path() / "ok").string();
+  ASSERT_EQ(RunCli({"run", "paper", "--set", "sim.duration_s=2", "--out", ok}, ok_dir.path()).rc, 0);
+  for (const std::string& dir : {Out(), ok}) {
+    ASSERT_EQ(RunCli({"plot", dir}, dir_->path()).rc, 0);
+    Image img;
+    ASSERT_TRUE(DecodePng(dir + "/fig5_inputs.png", &img));
+    const std::vector<int> red = ColourColumns(img, 214, 39, 40);
+    const int most = *std::max_element(red.begin(), red.end());
+    if (dir == ok) {
+      EXPECT_LT(most, 20) << "an ok run has no stop line";
+    } else {
+      EXPECT_GT(most, 400) << "no red vertical line in the diverged run's fig5_inputs.png";
+    }
+  }
+}
+
+TEST_F(DivergedRun, ReportDataCarriesTheStop) {
+  const tl::RunData run = tl::LoadRun(Out());
+  const nlohmann::json j = nlohmann::json::parse(tl::ReportDataJson({run}));
+  const nlohmann::json& stop = j["runs"][0]["stop"];
+  ASSERT_TRUE(stop.is_object());
+  EXPECT_EQ(stop["t_s"].get<double>(), *run.sim_time_s);
+  EXPECT_EQ(stop["reason"], run.reason);
+  ASSERT_EQ(RunCli({"report", Out()}, dir_->path()).rc, 0);
+  EXPECT_EQ(PageData(ReadFile(Out() + "/report.html"))["runs"][0]["stop"], stop);
+}
+
+TEST_F(PaperRun, HelicopterIsDrawnApartFromItsReferencesAndAnOkRunHasNoStop) {
+  const tl::RunData run = tl::LoadRun(Out());
+  const std::vector<tl::FigurePlan> figures = tl::PlanFigures(run);
+  ASSERT_EQ(figures.size(), 3u);
+  const tl::FigurePlan& fig4 = figures[0];
+  ASSERT_EQ(fig4.panels.size(), 6u);
+  for (const tl::FigurePanel& p : fig4.panels) {
+    // The helicopter last (on top), solid and thinnest; every reference another line style
+    // (so it prints in black and white) and wider.
+    ASSERT_GE(p.curves.size(), 2u) << p.y_label;
+    const tl::FigureCurve& heli = p.curves.back();
+    EXPECT_EQ(heli.label, "helicopter") << p.y_label;
+    EXPECT_EQ(heli.stroke, tl::FigureStroke::kSolid) << p.y_label;
+    for (size_t k = 0; k + 1 < p.curves.size(); ++k) {
+      EXPECT_NE(p.curves[k].stroke, tl::FigureStroke::kSolid) << p.y_label << ": " << p.curves[k].label;
+      EXPECT_GT(p.curves[k].width, heli.width) << p.y_label << ": " << p.curves[k].label;
+      EXPECT_NE(p.curves[k].label, "deck estimate") << "truth mode: the estimate is the truth";
+    }
+  }
+  // Curves of one panel differ in style too, not only colour.
+  for (const tl::FigurePlan& f : figures) {
+    EXPECT_EQ(f.alert, "") << f.stem;
+    for (const tl::FigurePanel& p : f.panels) {
+      for (size_t a = 0; a < p.curves.size(); ++a) {
+        for (size_t b = a + 1; b < p.curves.size(); ++b) {
+          EXPECT_NE(p.curves[a].stroke, p.curves[b].stroke) << f.stem << ": " << p.y_label;
+        }
+      }
+      for (const tl::FigureMarker& m : p.markers) EXPECT_NE(m.kind, tl::FigureMarker::Kind::kStop);
+    }
+  }
+  EXPECT_TRUE(nlohmann::json::parse(tl::ReportDataJson({run}))["runs"][0]["stop"].is_null());
+}
+
+TEST(Figures, MeasuredRunShowsTheEstimatedDeckBesideTheTrueDeck) {
+  TempDir d;
+  const std::string out = (d.path() / "measured").string();
+  ASSERT_EQ(RunCli({"run", "paper-measured", "--set", "sim.duration_s=6", "--out", out}, d.path()).rc, 0);
+  const tl::RunData run = tl::LoadRun(out);
+  ASSERT_TRUE(run.has_deck_estimate());
+  const tl::FigurePlan fig4 = tl::PlanFigures(run)[0];
+  const char* estimates[] = {"x_s_est", "phi_s_est", "y_s_est", "theta_s_est", "z_s_est", "psi_s_est"};
+  ASSERT_EQ(fig4.panels.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) {
+    const tl::FigurePanel& p = fig4.panels[k];
+    const auto est = std::find_if(p.curves.begin(), p.curves.end(),
+                                  [](const tl::FigureCurve& c) { return c.label == "deck estimate"; });
+    ASSERT_NE(est, p.curves.end()) << p.y_label;
+    // The panel's unit: metres for positions, degrees for angles.
+    const std::vector<double>& col = run.Column(estimates[k]);
+    const double scale = k % 2 == 0 ? 1.0 : 180.0 / M_PI;
+    ASSERT_EQ(est->y.size(), col.size());
+    size_t finite = 0;
+    for (size_t i = 0; i < col.size(); ++i) {
+      if (!std::isfinite(col[i])) continue;
+      ++finite;
+      EXPECT_DOUBLE_EQ(est->y[i], col[i] * scale) << estimates[k] << " row " << i;
+    }
+    EXPECT_GT(finite, col.size() / 2) << estimates[k];
+  }
+  EXPECT_TRUE(std::any_of(fig4.legend.begin(), fig4.legend.end(),
+                          [](const tl::FigureCurve& c) { return c.label == "deck estimate"; }));
+  ASSERT_EQ(RunCli({"plot", out}, d.path()).rc, 0);
 }
 
 TEST(PlotAndReport, BadInputExitsTwoWithOneLineNamingTheFile) {

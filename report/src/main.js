@@ -24,6 +24,15 @@ function showRun(run, hook) {
   replayEl.innerHTML = '';
   plotsEl.innerHTML = '';
   renderSummary($('summary'), run);
+  // A diverged run says so on top; a decimated one says how much of it the page draws.
+  const alert = $('alert');
+  alert.hidden = !run.stop;
+  alert.textContent = run.stop ? `diverged: ${run.stop.reason} (stopped at t = ${run.stop.t_s} s; red line in the plots)` : '';
+  const peaks = Object.values(run.peaks).reduce((n, p) => n + p.t.length, 0);
+  $('decimation').textContent = run.decimated
+    ? `Decimated for this page: ${run.length} of ${run.rowsTotal} rows (uniform frames for the replay and plots, ` +
+      `plus ${peaks} peak samples, each bucket's min and max, so the plots keep every peak); trajectory.csv has all ${run.rowsTotal} rows.`
+    : `All ${run.rowsTotal} rows of trajectory.csv are drawn.`;
   const replay = webglAvailable() ? createReplay(replayEl, run) : null;
   if (!replay) replayEl.innerHTML = '<p class="no-webgl">This browser has no WebGL: no 3D replay.</p>';
 

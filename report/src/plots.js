@@ -1,6 +1,7 @@
 // Time-series plots (uPlot) of the main states and inputs. Their cursor follows the
 // replay's time, and their legends show the plotted values at that time; a click on a
-// plot seeks the replay there.
+// plot seeks the replay there. A decimated run plots its frames and its columns' peaks
+// (Run.aligned); a diverged run's stop time is a red vertical line.
 import uPlot from 'uplot';
 
 const DEG = 180 / Math.PI;
@@ -22,6 +23,21 @@ const CHARTS = [
 
 const fmt = (v) => (v == null || Number.isNaN(v) ? '—' : Number(v).toPrecision(6));
 
+// A diverged run's stop: a red vertical line across the plot at stop.t_s.
+function drawStop(u, stop) {
+  if (!stop || !Number.isFinite(stop.t_s)) return;
+  const x = Math.round(u.valToPos(stop.t_s, 'x', true));
+  const { ctx, bbox } = u;
+  ctx.save();
+  ctx.strokeStyle = '#c62828';
+  ctx.lineWidth = 2 * (window.devicePixelRatio || 1);
+  ctx.beginPath();
+  ctx.moveTo(x, bbox.top);
+  ctx.lineTo(x, bbox.top + bbox.height);
+  ctx.stroke();
+  ctx.restore();
+}
+
 // Builds the charts in container; returns {setIndex(i)}.
 export function createPlots(container, run, onSeek) {
   const charts = [];
@@ -33,15 +49,17 @@ export function createPlots(container, run, onSeek) {
     box.id = `plot-${spec.id}`;
     box.innerHTML = `<h3>${spec.title}</h3>`;
     container.appendChild(box);
-    const data = [run.t];
-    for (const [col, , scale] of present) {
-      data.push(scale === 1 ? run.col(col) : run.col(col).map((v) => (v == null ? null : v * scale)));
-    }
+    const al = run.aligned(present.map(([col]) => col));
+    const data = [al.t];
+    present.forEach(([, , scale], s) => {
+      data.push(scale === 1 ? al.ys[s] : al.ys[s].map((v) => (v == null ? v : v * scale)));
+    });
     const opts = {
       width: Math.max(380, box.clientWidth - 8 || 420),
       height: 220,
       cursor: { y: false, drag: { x: false, y: false } },
-      scales: { x: { time: false } },
+      // A diverged run's axis reaches its stop time (the last row may be just before it).
+      scales: { x: { time: false, range: (u, lo, hi) => [lo, Math.max(hi, run.stop?.t_s ?? hi)] } },
       axes: [{ label: 't (s)' }, {}],
       series: [
         { label: 't (s)', value: (u, v) => fmt(v) },
@@ -50,9 +68,13 @@ export function createPlots(container, run, onSeek) {
           column: col,
         })),
       ],
+      hooks: { draw: [(u) => drawStop(u, run.stop)] },
     };
     const u = new uPlot(opts, data, box);
-    u.over.addEventListener('click', () => { if (u.cursor.idx != null) onSeek(u.cursor.idx); });
+    u.frameAt = al.frameAt;
+    u.over.addEventListener('click', () => {
+      if (u.cursor.idx != null) onSeek(run.indexAt(u.data[0][u.cursor.idx]));
+    });
     u.over.addEventListener('mouseleave', () => setTimeout(() => sync(u), 0));
     charts.push(u);
   }
@@ -60,7 +82,8 @@ export function createPlots(container, run, onSeek) {
   // The cursor line at the replay's time, and the legend at exactly its row.
   const sync = (u) => {
     u.setCursor({ left: u.valToPos(run.t[index], 'x'), top: 10 });
-    if (u.cursor.idx !== index) u.setLegend({ idx: index });
+    const idx = u.frameAt[index];
+    if (u.cursor.idx !== idx) u.setLegend({ idx });
   };
   window.addEventListener('resize', () => {
     for (const u of charts) u.setSize({ width: Math.max(380, u.root.parentNode.clientWidth - 8), height: 220 });

@@ -1,7 +1,9 @@
 // Browser test of `tetherland report`: headless Debian Chromium, driven by playwright-core
 // (from report/node_modules), opens the report of a `paper` run from file:// and checks
 // that the 3D canvas draws, that the scrubber moves the helicopter, and that a plotted
-// value at a sampled time equals trajectory.csv's. Saves a screenshot.
+// value at a sampled time equals trajectory.csv's. Then the report of a 300 s run, which the
+// page decimates: it says so, its plotted values at kept rows equal the CSV's, and its
+// plots keep every column's extremes. Saves a screenshot.
 //   node --test tests/browser/report.test.mjs   (env TL_BINARY_DIR: the build folder)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -21,7 +23,7 @@ const tetherland = path.join(binDir, 'tetherland');
 const chromiumPath = process.env.TL_CHROMIUM ?? '/usr/bin/chromium';
 const screenshot = process.env.TL_SCREENSHOT ?? path.join(binDir, 'browser', 'report.png');
 
-let work, browser, page, csv;
+let work, browser, page, csv, longPage, longCsv;
 
 // trajectory.csv as {name: [numbers]}.
 function readCsv(file) {
@@ -46,12 +48,12 @@ async function centrePixels() {
   });
 }
 
-// Moves the scrubber (the real control) to row i and waits until that row is drawn.
-async function scrubTo(i) {
-  await page.locator('#scrubber').fill(String(i));
-  await page.waitForFunction((k) => window.tetherland.index === k && window.tetherland.renderedIndex === k, i);
-  const f = await page.evaluate(() => window.tetherland.frames);
-  await page.waitForFunction((n) => window.tetherland.frames >= n + 2, f);
+// Moves the scrubber (the real control) to frame i and waits until that frame is drawn.
+async function scrubTo(i, p = page) {
+  await p.locator('#scrubber').fill(String(i));
+  await p.waitForFunction((k) => window.tetherland.index === k && window.tetherland.renderedIndex === k, i);
+  const f = await p.evaluate(() => window.tetherland.frames);
+  await p.waitForFunction((n) => window.tetherland.frames >= n + 2, f);
 }
 
 before(async () => {
@@ -70,14 +72,25 @@ before(async () => {
       '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
     viewport: { width: 1280, height: 1000 },
   });
-  page = await browser.newPage();
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(pathToFileURL(path.join(out, 'report.html')).href);
-  await page.waitForFunction(() => window.tetherland?.ready === true || window.tetherland?.error, null, { timeout: 20000 });
-  assert.deepEqual(errors, []);
-  assert.equal(await page.evaluate(() => window.tetherland.error ?? null), null);
+  page = await openReport(out);
+  const long = path.join(work, 'long');
+  execFileSync(tetherland, ['run', 'paper', '--set', 'sim.duration_s=300', '--out', long], { stdio: 'pipe' });
+  execFileSync(tetherland, ['report', long], { stdio: 'pipe' });
+  longCsv = readCsv(path.join(long, 'trajectory.csv'));
+  longPage = await openReport(long);
 });
+
+// Opens dir/report.html in a new page; waits until it is ready, with no error.
+async function openReport(dir) {
+  const p = await browser.newPage();
+  const errors = [];
+  p.on('pageerror', (e) => errors.push(e.message));
+  await p.goto(pathToFileURL(path.join(dir, 'report.html')).href);
+  await p.waitForFunction(() => window.tetherland?.ready === true || window.tetherland?.error, null, { timeout: 20000 });
+  assert.deepEqual(errors, []);
+  assert.equal(await p.evaluate(() => window.tetherland.error ?? null), null);
+  return p;
+}
 
 after(async () => {
   await browser?.close();
@@ -116,29 +129,63 @@ test('moving the scrubber moves the helicopter: the canvas changes', async () =>
 });
 
 test('a plotted value at a sampled time equals the CSV value at that time', async () => {
-  for (const i of [0, 737, csv.t.length - 1]) await checkPlottedValues(i);
+  assert.equal(await page.locator('#decimation').textContent(), `All ${csv.t.length} rows of trajectory.csv are drawn.`);
+  for (const i of [0, 737, csv.t.length - 1]) await checkPlottedValues(i, page, csv);
 });
 
-// The legends show F and z at row i of the CSV (6 significant digits), and its time.
-async function checkPlottedValues(i) {
-  await scrubTo(i);
-  assert.equal(await page.locator('#time').textContent(), `t = ${csv.t[i].toFixed(2)} s`);
-  // Read what the legends show (6 significant digits) for F and z at the scrubber time.
+// The legends show F and z at the CSV row of frame i (6 significant digits), and its time.
+async function checkPlottedValues(i, p, table) {
+  await scrubTo(i, p);
+  const row = await p.evaluate((k) => window.tetherland.run.frameRows[k], i);
+  assert.equal(await p.locator('#time').textContent(), `t = ${table.t[row].toFixed(2)} s`);
   for (const [plot, label, col] of [['tension', 'F', 'F'], ['position', 'z', 'z']]) {
-    const shown = await page.evaluate(([p, l]) => {
-      for (const row of document.querySelectorAll(`#plot-${p} .u-legend .u-series`)) {
-        if (row.querySelector('.u-label')?.textContent === l) return row.querySelector('.u-value').textContent;
+    const shown = await p.evaluate(([pl, l]) => {
+      for (const r of document.querySelectorAll(`#plot-${pl} .u-legend .u-series`)) {
+        if (r.querySelector('.u-label')?.textContent === l) return r.querySelector('.u-value').textContent;
       }
       return null;
     }, [plot, label]);
     assert.notEqual(shown, null, `${plot}: no legend entry ${label}`);
-    const expected = csv[col][i];
+    const expected = table[col][row];
     assert.ok(Math.abs(Number(shown) - expected) <= 5e-6 * Math.abs(expected) + 1e-12,
-      `${col} at t = ${csv.t[i]}: plot shows ${shown}, CSV has ${expected}`);
+      `${col} at t = ${table.t[row]} (row ${row}): plot shows ${shown}, CSV has ${expected}`);
   }
-  const tShown = await page.evaluate(() => document.querySelector('#plot-tension .u-legend .u-series .u-value').textContent);
-  assert.ok(Math.abs(Number(tShown) - csv.t[i]) < 1e-9, `plot time ${tShown}, row ${i} is ${csv.t[i]}`);
+  const tShown = await p.evaluate(() => document.querySelector('#plot-tension .u-legend .u-series .u-value').textContent);
+  assert.ok(Math.abs(Number(tShown) - table.t[row]) < 1e-9, `plot time ${tShown}, row ${row} is ${table.t[row]}`);
 }
+
+test('a 300 s run is decimated: the page says so, and shows CSV values at the rows it keeps', async () => {
+  const n = longCsv.t.length;
+  const info = await longPage.evaluate(() => ({
+    frames: window.tetherland.run.length, rows: window.tetherland.run.frameRows,
+    note: document.querySelector('#decimation').textContent }));
+  assert.ok(info.frames < n / 5, `${info.frames} frames of ${n} rows`);
+  assert.match(info.note, new RegExp(`^Decimated for this page: ${info.frames} of ${n} rows`));
+  assert.equal(info.rows[0], 0);
+  assert.equal(info.rows[info.rows.length - 1], n - 1);
+  // Frames away from the ends, whose CSV rows are not frame indices.
+  for (const i of [0, 333, Math.floor(info.frames / 2) + 1, info.frames - 1]) {
+    assert.ok(info.rows[i] !== i || i === 0, `frame ${i} is row ${info.rows[i]}`);
+    await checkPlottedValues(i, longPage, longCsv);
+  }
+});
+
+test('a decimated page plots every column\'s extremes: max and min equal the CSV\'s', async () => {
+  const plotted = await longPage.evaluate(() => window.tetherland.plots.map((u) => u.series.slice(1).map((s, k) => {
+    const ys = u.data[k + 1].filter((v) => v != null);
+    return { column: s.column, min: Math.min(...ys), max: Math.max(...ys) };
+  })).flat());
+  const DEG = 180 / Math.PI;
+  assert.ok(plotted.length >= 16, `${plotted.length} series`);
+  for (const { column, min, max } of plotted) {
+    const scale = ['phi', 'theta', 'psi', 'phi_s', 'theta_s', 'psi_s'].includes(column) ? DEG : 1;
+    const vals = longCsv[column].filter(Number.isFinite);
+    const lo = Math.min(...vals) * scale, hi = Math.max(...vals) * scale;
+    const tol = (v) => 1e-9 * Math.max(1, Math.abs(v));
+    assert.ok(Math.abs(min - lo) <= tol(lo), `${column}: plotted min ${min}, CSV ${lo}`);
+    assert.ok(Math.abs(max - hi) <= tol(hi), `${column}: plotted max ${max}, CSV ${hi}`);
+  }
+});
 
 test('play advances the time, pause holds it; screenshot saved', async () => {
   await scrubTo(100);

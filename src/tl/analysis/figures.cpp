@@ -3,8 +3,8 @@
 #include <plplot/plstream.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -17,31 +17,26 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr double kNoMarker = std::numeric_limits<double>::quiet_NaN();
 
-// Colour-map-0 slots (set in OpenFigure): a small palette that survives greyscale print.
-enum Colour { kWhite = 0, kBlack = 1, kBlue = 2, kRed = 3, kGreen = 4, kGrey = 5, kOrange = 6 };
+// Colour-map-0 of every figure, in FigureColour's order: a palette whose colours also differ
+// in grey level (the light blue of the true deck is well apart from black).
+constexpr PLINT kRed8[] = {255, 0, 31, 214, 44, 150, 230, 120};
+constexpr PLINT kGreen8[] = {255, 0, 119, 39, 160, 150, 120, 175};
+constexpr PLINT kBlue8[] = {255, 0, 180, 40, 44, 150, 0, 225};
 
-// How a curve is drawn: the paper draws references solid and actual values dotted.
-enum class Stroke { kSolid, kDotted, kDashed };
+PLINT Col(FigureColour c) { return static_cast<PLINT>(c); }
 
-// One curve of a panel: values y[i] * scale against t.
-struct Curve {
-  std::vector<double> y;
-  Colour colour;
-  Stroke stroke;
-  const char* label;
-};
-
-// One panel: curves, optional horizontal limit lines and a vertical marker (settle time).
-struct Panel {
-  const char* y_label;  // with units
-  std::vector<Curve> curves;
-  std::vector<double> limits;                                 // horizontal lines, dashed
-  double marker_t = std::numeric_limits<double>::quiet_NaN();  // vertical line, if finite
-  const char* marker_label = "";
-  bool legend = true;  // a legend of its curves, top right inside
-};
+// PLplot's line style numbers (pllsty): 1 continuous, 2 short dashes, 3 long dashes,
+// 5 long dash short dash.
+PLINT LineStyle(FigureStroke s) {
+  switch (s) {
+    case FigureStroke::kSolid: return 1;
+    case FigureStroke::kShortDash: return 2;
+    case FigureStroke::kLongDash: return 3;
+    case FigureStroke::kDashDot: return 5;
+  }
+  return 1;
+}
 
 std::vector<double> Scaled(const std::vector<double>& v, double scale) {
   std::vector<double> out(v.size());
@@ -56,42 +51,63 @@ std::vector<double> Difference(const std::vector<double>& a, const std::vector<d
   return out;
 }
 
-void SetStroke(plstream& pls, Stroke s) {
-  // Line style lengths are in micrometres on the page.
-  static const PLINT kDotMark[] = {500}, kDotSpace[] = {700};
-  static const PLINT kDashMark[] = {2500}, kDashSpace[] = {1500};
-  if (s == Stroke::kSolid) pls.styl(0, nullptr, nullptr);
-  if (s == Stroke::kDotted) pls.styl(1, kDotMark, kDotSpace);
-  if (s == Stroke::kDashed) pls.styl(1, kDashMark, kDashSpace);
+// A tick step of 1, 2 or 5 times a power of ten giving at most about n ticks over range.
+double NiceStep(double range, double n) {
+  const double raw = range / n;
+  const double p10 = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * p10 >= 0.98 * raw) return m * p10;
+  }
+  return 10.0 * p10;
 }
 
-// A legend of curves at position (PL_POSITION_*) of the current viewport, in ncol columns.
-void DrawLegend(plstream& pls, const std::vector<Curve>& curves, PLINT position, PLINT ncol) {
+// Number of characters (UTF-8 code points) of s: for estimating a text's width.
+size_t Glyphs(const std::string& s) {
+  return static_cast<size_t>(
+      std::count_if(s.begin(), s.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+}
+
+// Page geometry of one figure: the character height as a fraction of the page's width and
+// height (text is placed in character heights, the grid in page fractions).
+struct Page {
+  double ch_x, ch_y;
+  // Rough width of n glyphs at text scale k, as a fraction of the page's width.
+  double TextWidth(size_t n, double k) const { return 0.52 * k * ch_x * static_cast<double>(n); }
+};
+
+// A legend of curves at position (PL_POSITION_*) of the current viewport, in ncol columns;
+// returns its height in the viewport's normalised units.
+double DrawLegend(plstream& pls, const std::vector<FigureCurve>& curves, PLINT position,
+                  PLINT ncol, double sample_width) {
   const PLINT n = static_cast<PLINT>(curves.size());
   std::vector<PLINT> opts(n, PL_LEGEND_LINE), colours(n), styles(n);
+  const std::vector<PLINT> text_colours(n, Col(FigureColour::kBlack));
   std::vector<PLFLT> widths(n);
   std::vector<const char*> texts(n);
   for (PLINT k = 0; k < n; ++k) {
-    colours[k] = curves[k].colour;
-    widths[k] = curves[k].stroke == Stroke::kDotted ? 2.2 : 1.4;
-    // Legend samples take a line style number: 1 solid, 2 short dashes (dotted, dashed).
-    styles[k] = curves[k].stroke == Stroke::kSolid ? 1 : 2;
-    texts[k] = curves[k].label;
+    colours[k] = Col(curves[k].colour);
+    widths[k] = curves[k].width;
+    styles[k] = LineStyle(curves[k].stroke);
+    texts[k] = curves[k].label.c_str();
   }
   const PLINT nrow = (n + ncol - 1) / ncol;
   PLFLT lw = 0.0, lh = 0.0;
   pls.legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | PL_LEGEND_ROW_MAJOR,
-             position, 0.01, 0.02, 0.05, kWhite, kGrey, 1, nrow, ncol, n, opts.data(), 0.5,
-             0.7, 1.6, 0.0, colours.data(), texts.data(), nullptr, nullptr, nullptr, nullptr,
-             colours.data(), styles.data(), widths.data(), nullptr, nullptr, nullptr, nullptr);
+             position, 0.01, 0.0, sample_width, Col(FigureColour::kWhite),
+             Col(FigureColour::kGrey), 1, nrow, ncol, n, opts.data(), 0.6, 0.8, 1.7, 0.0,
+             text_colours.data(), texts.data(), nullptr, nullptr, nullptr, nullptr, colours.data(),
+             styles.data(), widths.data(), nullptr, nullptr, nullptr, nullptr);
+  return lh;
 }
 
-// Draws one panel in the viewport [x0, x1] x [y0, y1] (normalised page coordinates).
-void DrawPanel(plstream& pls, const std::vector<double>& t, const Panel& p, double x0,
-               double x1, double y0, double y1, bool x_label) {
+// Draws one panel in the viewport [x0, x1] x [y0, y1] (normalised page coordinates) over
+// the figure's time range.
+void DrawPanel(plstream& pls, const Page& page, const FigurePlan& fig,
+               const std::vector<double>& t, const FigurePanel& p, double x0, double x1,
+               double y0, double y1, bool x_label) {
   // y range over finite values and limits, padded by 8%.
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const Curve& c : p.curves) {
+  for (const FigureCurve& c : p.curves) {
     for (double v : c.y) {
       if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     }
@@ -100,35 +116,59 @@ void DrawPanel(plstream& pls, const std::vector<double>& t, const Panel& p, doub
   if (!std::isfinite(lo)) lo = -1.0, hi = 1.0;
   if (hi - lo < 1e-9 * std::max(1.0, std::abs(hi))) lo -= 0.5, hi += 0.5;
   const double pad = 0.08 * (hi - lo);
-  const double t0 = t.front(), t1 = t.back();
+  const double t0 = fig.t0_s, t1 = fig.t1_s;
+
+  // Frame, grid and axis labels (exponent notation past 5 digits keeps tick labels short).
   pls.vpor(x0, x1, y0, y1);
   pls.wind(t0, t1, lo - pad, hi + pad);
-  pls.col0(kGrey);
+  pls.lsty(1);
+  pls.col0(Col(FigureColour::kGrey));
   pls.width(0.5);
   pls.box("g", 0, 0, "g", 0, 0);
-  pls.col0(kBlack);
+  pls.col0(Col(FigureColour::kBlack));
   pls.width(1.0);
-  pls.box(x_label ? "bcnst" : "bcst", 0, 0, "bcfnstv", 0, 0);
-  pls.mtex("l", 4.6, 0.5, 0.5, p.y_label);
-  if (x_label) pls.mtex("b", 2.6, 0.5, 0.5, "time t (s)");
+  pls.syax(5, 0);
+  const double panel_px = (y1 - y0) * fig.size.height_px;
+  pls.box(x_label ? "bcnst" : "bcst", 0, 0, "bcnstv",
+          NiceStep(hi - lo + 2 * pad, std::max(2.0, panel_px / 32.0)), 0);
+  pls.mtex("l", 4.8, 0.5, 0.5, p.y_label.c_str());
+  if (x_label) pls.mtex("b", 3.0, 0.5, 0.5, "time t (s)");
 
-  // Limits dashed, the marker dashed in grey with its label.
+  // Limits dashed in orange.
   for (double v : p.limits) {
-    pls.col0(kOrange);
-    SetStroke(pls, Stroke::kDashed);
+    pls.col0(Col(FigureColour::kOrange));
+    pls.lsty(LineStyle(FigureStroke::kLongDash));
     pls.join(t0, v, t1, v);
   }
-  if (std::isfinite(p.marker_t)) {
-    pls.col0(kGrey);
-    SetStroke(pls, Stroke::kDashed);
-    pls.join(p.marker_t, lo - pad, p.marker_t, hi + pad);
-    pls.ptex(p.marker_t, lo - 0.5 * pad, 1.0, 0.0, -0.05, p.marker_label);
+  // Markers: a vertical line, its label above the frame beside it (left-justified on the
+  // line's right, or right-justified on its left in the right third). A label that would
+  // run into one drawn before it is left out (the stop comes first); the line stays.
+  std::vector<std::pair<double, double>> taken;  // label extents, frame fractions
+  for (const FigureMarker& m : p.markers) {
+    if (!(m.t_s >= t0 && m.t_s <= t1)) continue;
+    const bool stop = m.kind == FigureMarker::Kind::kStop;
+    pls.col0(Col(stop ? FigureColour::kRed : FigureColour::kGrey));
+    pls.lsty(stop ? LineStyle(FigureStroke::kSolid) : LineStyle(FigureStroke::kLongDash));
+    pls.width(stop ? 2.0 : 1.0);
+    pls.join(m.t_s, lo - pad, m.t_s, hi + pad);
+    const double frac = (m.t_s - t0) / (t1 - t0);
+    const double w = page.TextWidth(Glyphs(m.label), 0.85) / (x1 - x0);
+    const bool right = frac > 2.0 / 3.0;
+    const double from = right ? frac - 0.005 - w : frac + 0.005, to = from + w;
+    const bool overlaps = std::any_of(taken.begin(), taken.end(), [&](const auto& e) {
+      return from < e.second + 0.01 && to > e.first - 0.01;
+    });
+    if (overlaps) continue;
+    pls.schr(0.0, 0.85);
+    pls.mtex("t", 0.7, right ? frac - 0.005 : frac + 0.005, right ? 1.0 : 0.0, m.label.c_str());
+    pls.schr(0.0, 0.95);
+    taken.emplace_back(from, to);
   }
-  // Curves: NaN (not applicable) splits a curve into segments.
-  for (const Curve& c : p.curves) {
-    pls.col0(c.colour);
-    SetStroke(pls, c.stroke);
-    pls.width(c.stroke == Stroke::kDotted ? 2.2 : 1.4);
+  // Curves in order (the helicopter last, on top): NaN (not applicable) splits a curve.
+  for (const FigureCurve& c : p.curves) {
+    pls.col0(Col(c.colour));
+    pls.lsty(LineStyle(c.stroke));
+    pls.width(c.width);
     size_t i = 0;
     while (i < c.y.size()) {
       while (i < c.y.size() && !std::isfinite(c.y[i])) ++i;
@@ -138,29 +178,48 @@ void DrawPanel(plstream& pls, const std::vector<double>& t, const Panel& p, doub
       i = j;
     }
   }
-  SetStroke(pls, Stroke::kSolid);
+  pls.lsty(1);
   pls.width(1.0);
 
-  if (p.legend) DrawLegend(pls, p.curves, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 1);
+  // The panel's legend outside on its right: it hides no data.
+  if (p.legend) {
+    pls.col0(Col(FigureColour::kBlack));
+    DrawLegend(pls, p.curves, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 1,
+               2.4 * page.ch_x / (x1 - x0));
+  }
 }
-
-// A figure: a title and panels in a grid of cols columns, filled row by row.
-struct Figure {
-  std::string stem;
-  FigureSize size;
-  const char* title;
-  int cols;
-  std::vector<Panel> panels;
-  std::vector<Curve> legend = {};  // a figure-wide legend under the title, one row
-};
 
 const char* Extension(FigureFormat f) {
   return f == FigureFormat::kPng ? "png" : f == FigureFormat::kSvg ? "svg" : "pdf";
 }
 
-// Draws fig into out_dir/<stem>.<ext> via a temporary file; returns the final path.
-std::string Render(const Figure& fig, const std::vector<double>& t, const std::string& out_dir,
-                   FigureFormat format) {
+// s cut to at most n glyphs, "…" marking a cut.
+std::string Truncated(const std::string& s, size_t n) {
+  if (Glyphs(s) <= n) return s;
+  std::string out;
+  size_t glyphs = 0;
+  for (char c : s) {
+    if ((c & 0xC0) != 0x80 && ++glyphs > n - 1) break;
+    out += c;
+  }
+  return out + "…";
+}
+
+}  // namespace
+
+std::optional<FigureFormat> ParseFigureFormat(std::string_view name) {
+  if (name == "png") return FigureFormat::kPng;
+  if (name == "svg") return FigureFormat::kSvg;
+  if (name == "pdf") return FigureFormat::kPdf;
+  return std::nullopt;
+}
+
+FigureSize Fig4Size() { return {900, 1000}; }
+FigureSize Fig5Size() { return {900, 1000}; }
+FigureSize TrackingErrorsSize() { return {900, 900}; }
+
+std::string RenderFigure(const FigurePlan& fig, const std::vector<double>& t,
+                         const std::string& out_dir, FigureFormat format) {
   const std::string path = (fs::path(out_dir) / (fig.stem + "." + Extension(format))).string();
   const std::string tmp = path + ".partial";
   // PLplot ends the process on a file it cannot open: find that out first, as an error.
@@ -176,33 +235,62 @@ std::string Render(const Figure& fig, const std::vector<double>& t, const std::s
                                             : "pdfcairo");
     pls.sfnam(tmp.c_str());
     pls.spage(90.0, 90.0, fig.size.width_px, fig.size.height_px, 0, 0);
-    static const PLINT r[] = {255, 0, 31, 214, 44, 150, 230};
-    static const PLINT g[] = {255, 0, 119, 39, 160, 150, 120};
-    static const PLINT b[] = {255, 0, 180, 40, 44, 150, 0};
-    pls.scmap0(r, g, b, 7);
+    pls.scmap0(kRed8, kGreen8, kBlue8, 8);
     pls.init();
     pls.adv(0);
     pls.schr(0.0, 0.95);
+    PLFLT def_mm = 0.0, ch_mm = 0.0;
+    pls.gchr(def_mm, ch_mm);
+    const double mm_per_px = 25.4 / 90.0;
+    const Page page{ch_mm / (fig.size.width_px * mm_per_px),
+                    ch_mm / (fig.size.height_px * mm_per_px)};
+
+    // Title, then the alert line in red (a diverged run), then the figure-wide legend.
     pls.vpor(0.0, 1.0, 0.0, 1.0);
     pls.wind(0.0, 1.0, 0.0, 1.0);
-    pls.col0(kBlack);
-    pls.mtex("t", -1.6, 0.5, 0.5, fig.title);
-    if (!fig.legend.empty()) {
-      pls.vpor(0.1, 0.9, 0.0, 0.955);
-      DrawLegend(pls, fig.legend, PL_POSITION_TOP | PL_POSITION_INSIDE,
-                 static_cast<PLINT>(fig.legend.size()));
+    pls.col0(Col(FigureColour::kBlack));
+    pls.mtex("t", -1.7, 0.5, 0.5, fig.title.c_str());
+    double head = 2.5;  // character heights used from the top so far
+    if (!fig.alert.empty()) {
+      // Smaller text when a long reason would not fit the page's width.
+      const double k = std::clamp(0.95 / page.TextWidth(Glyphs(fig.alert), 1.0), 0.6, 1.0);
+      pls.col0(Col(FigureColour::kRed));
+      pls.schr(0.0, 0.95 * k);
+      pls.mtex("t", -3.2 / k, 0.5, 0.5, fig.alert.c_str());
+      pls.schr(0.0, 0.95);
+      pls.col0(Col(FigureColour::kBlack));
+      head = 4.0;
     }
+    double top = 1.0 - head * page.ch_y;
+    if (!fig.legend.empty()) {
+      pls.vpor(0.08, 0.92, 0.0, top);
+      const double lh = DrawLegend(pls, fig.legend, PL_POSITION_TOP | PL_POSITION_INSIDE,
+                                   static_cast<PLINT>(fig.legend.size()), 0.05);
+      top -= lh * top;
+    }
+    // Room above the top row for the markers' labels and the top tick label.
+    top -= 1.7 * page.ch_y;
 
-    // Grid of panels: margins leave room for tick labels and axis labels.
+    // Grid of panels: margins leave room for tick labels, axis labels and, when the panels
+    // have their own legends, the legends on their right.
+    size_t legend_glyphs = 0;
+    for (const FigurePanel& p : fig.panels) {
+      if (!p.legend) continue;
+      for (const FigureCurve& c : p.curves) legend_glyphs = std::max(legend_glyphs, Glyphs(c.label));
+    }
+    const double legend_w =
+        legend_glyphs == 0 ? 0.0 : page.TextWidth(legend_glyphs, 0.8) + 3.8 * page.ch_x;
     const int rows = static_cast<int>((fig.panels.size() + fig.cols - 1) / fig.cols);
-    const double left = 0.14, right = 0.97, bottom = 0.07, top = fig.legend.empty() ? 0.94 : 0.9;
-    const double col_gap = fig.cols > 1 ? 0.14 : 0.0, row_gap = 0.035;
+    const double left = 6.0 * page.ch_x, right = 1.0 - 1.5 * page.ch_x - legend_w;
+    const double bottom = 4.6 * page.ch_y;
+    const double col_gap = fig.cols > 1 ? 7.5 * page.ch_x + legend_w : 0.0;
+    const double row_gap = 2.2 * page.ch_y;
     const double w = (right - left - col_gap * (fig.cols - 1)) / fig.cols;
     const double h = (top - bottom - row_gap * (rows - 1)) / rows;
     for (size_t k = 0; k < fig.panels.size(); ++k) {
       const int row = static_cast<int>(k) / fig.cols, col = static_cast<int>(k) % fig.cols;
       const double x0 = left + col * (w + col_gap), y1 = top - row * (h + row_gap);
-      DrawPanel(pls, t, fig.panels[k], x0, x0 + w, y1 - h, y1, row == rows - 1);
+      DrawPanel(pls, page, fig, t, fig.panels[k], x0, x0 + w, y1 - h, y1, row == rows - 1);
     }
   }  // the stream's destructor finishes the file
   std::error_code ec;
@@ -215,31 +303,89 @@ std::string Render(const Figure& fig, const std::vector<double>& t, const std::s
   return path;
 }
 
-}  // namespace
+namespace {
 
-std::optional<FigureFormat> ParseFigureFormat(std::string_view name) {
-  if (name == "png") return FigureFormat::kPng;
-  if (name == "svg") return FigureFormat::kSvg;
-  if (name == "pdf") return FigureFormat::kPdf;
-  return std::nullopt;
+// A figure with its name, size, title and grid width; panels and the rest filled later.
+FigurePlan Plan(std::string stem, FigureSize size, std::string title, int cols) {
+  FigurePlan fig;
+  fig.stem = std::move(stem);
+  fig.size = size;
+  fig.title = std::move(title);
+  fig.cols = cols;
+  return fig;
 }
 
-FigureSize Fig4Size() { return {900, 1000}; }
-FigureSize Fig5Size() { return {900, 1000}; }
-FigureSize TrackingErrorsSize() { return {900, 720}; }
+// A panel of curves, with optional limit lines, markers and its own legend.
+FigurePanel Panel(std::string y_label, std::vector<FigureCurve> curves,
+                  std::vector<double> limits = {}, std::vector<FigureMarker> markers = {},
+                  bool legend = false) {
+  FigurePanel p;
+  p.y_label = std::move(y_label);
+  p.curves = std::move(curves);
+  p.limits = std::move(limits);
+  p.markers = std::move(markers);
+  p.legend = legend;
+  return p;
+}
 
-std::vector<std::string> WriteFigures(const RunData& run, const std::string& out_dir,
-                                      FigureFormat format) {
+}  // namespace
+
+std::vector<FigurePlan> PlanFigures(const RunData& run) {
+  using C = FigureColour;
+  using S = FigureStroke;
   const auto& c = [&run](std::string_view name) -> const std::vector<double>& {
     return run.Column(name);
   };
   const std::vector<double>& t = c("t");
-  const double settle = run.settle_s;
-  std::vector<std::string> written;
 
-  // Fig. 4: position against the LLC set-point and the deck, attitude against the deck.
-  Figure fig4{"fig4_states", Fig4Size(), "Helicopter states: reference solid, actual dotted", 2,
-              {}};
+  // Styles shared by the figures: references wide and dashed under the helicopter, which
+  // is thin, solid, black and drawn last; they stay apart in black and white print.
+  const auto deck = [](std::vector<double> y) {
+    return FigureCurve{std::move(y), C::kLightBlue, S::kLongDash, 3.0, "deck"};
+  };
+  const auto deck_est = [](std::vector<double> y) {
+    return FigureCurve{std::move(y), C::kGreen, S::kDashDot, 1.8, "deck estimate"};
+  };
+  const auto setpoint = [](std::vector<double> y) {
+    return FigureCurve{std::move(y), C::kRed, S::kShortDash, 1.8, "LLC set-point"};
+  };
+  const auto heli = [](std::vector<double> y) {
+    return FigureCurve{std::move(y), C::kBlack, S::kSolid, 1.1, "helicopter"};
+  };
+
+  // What every figure shares: the time range (a diverged run's up to where it stopped),
+  // the alert and the stop marker on every panel.
+  const bool diverged = run.diverged();
+  const double stop_s = run.stop_time_s();
+  char stop_label[64];
+  std::snprintf(stop_label, sizeof stop_label, "stop %.4g s", stop_s);
+  const std::string alert =
+      diverged ? Truncated("diverged: " + (run.reason.empty() ? std::string("(no reason given)")
+                                                              : run.reason),
+                           96)
+               : "";
+  const auto finish = [&](FigurePlan fig) {
+    fig.alert = alert;
+    fig.t0_s = t.front();
+    // A diverged run's axis goes a little past its stop, so the stop line stands clear of
+    // the frame and the empty strip after it shows that the run ended there.
+    fig.t1_s = diverged ? std::max(t.back(), stop_s) + 0.04 * (std::max(t.back(), stop_s) - t.front())
+                        : t.back();
+    if (!(fig.t1_s > fig.t0_s)) fig.t1_s = fig.t0_s + 1.0;  // a single row
+    if (diverged) {
+      for (FigurePanel& p : fig.panels) {
+        p.markers.insert(p.markers.begin(), {FigureMarker::Kind::kStop, stop_s, stop_label});
+      }
+    }
+    return fig;
+  };
+  std::vector<FigurePlan> figures;
+
+  // Fig. 4: position against the LLC set-point and the deck, attitude against the deck;
+  // the estimated deck beside the true one when the run flew on measurements.
+  const bool est = run.has_deck_estimate();
+  FigurePlan fig4 =
+      Plan("fig4_states", Fig4Size(), "Helicopter states: helicopter solid, references dashed", 2);
   const char* pos_label[] = {"x (m)", "y (m)", "z (m, down)"};
   const char* pos[] = {"x", "y", "z"};
   const char* pos_d[] = {"x_d", "y_d", "z_d"};
@@ -248,75 +394,78 @@ std::vector<std::string> WriteFigures(const RunData& run, const std::string& out
   const char* att[] = {"phi", "theta", "psi"};
   const char* att_s[] = {"phi_s", "theta_s", "psi_s"};
   for (int i = 0; i < 3; ++i) {
-    fig4.panels.push_back({pos_label[i],
-                           {{c(pos_s[i]), kBlue, Stroke::kSolid, "deck"},
-                            {c(pos_d[i]), kRed, Stroke::kSolid, "set-point"},
-                            {c(pos[i]), kBlack, Stroke::kDotted, "helicopter"}},
-                           {},
-                           kNoMarker,
-                           "",
-                           false});
-    fig4.panels.push_back({att_label[i],
-                           {{Scaled(c(att_s[i]), kDeg), kBlue, Stroke::kSolid, "deck"},
-                            {Scaled(c(att[i]), kDeg), kBlack, Stroke::kDotted, "helicopter"}},
-                           {},
-                           kNoMarker,
-                           "",
-                           false});
+    FigurePanel p = Panel(pos_label[i], {deck(c(pos_s[i]))});
+    if (est) p.curves.push_back(deck_est(c(std::string(pos_s[i]) + "_est")));
+    p.curves.push_back(setpoint(c(pos_d[i])));
+    p.curves.push_back(heli(c(pos[i])));
+    fig4.panels.push_back(std::move(p));
+    FigurePanel a = Panel(att_label[i], {deck(Scaled(c(att_s[i]), kDeg))});
+    const std::string att_est = std::string(att_s[i]) + "_est";
+    if (est && run.Find(att_est) != nullptr) a.curves.push_back(deck_est(Scaled(c(att_est), kDeg)));
+    a.curves.push_back(heli(Scaled(c(att[i]), kDeg)));
+    fig4.panels.push_back(std::move(a));
   }
-  fig4.legend = {{{}, kBlue, Stroke::kSolid, "deck"},
-                 {{}, kRed, Stroke::kSolid, "LLC set-point"},
-                 {{}, kBlack, Stroke::kDotted, "helicopter"}};
-  written.push_back(Render(fig4, t, out_dir, format));
+  fig4.legend = {deck({})};
+  if (est) fig4.legend.push_back(deck_est({}));
+  fig4.legend.push_back(setpoint({}));
+  fig4.legend.push_back(heli({}));
+  figures.push_back(finish(std::move(fig4)));
 
   // Fig. 5: the inputs with their limits.
-  Figure fig5{"fig5_inputs", Fig5Size(), "Inputs: flapping a, b, collective δcol, pedal δped, tension F", 1, {}};
+  FigurePlan fig5 = Plan("fig5_inputs", Fig5Size(),
+                         "Inputs: flapping a, b, collective δcol, pedal δped, tension F", 1);
   const std::optional<RunLimits>& lim = run.limits;
   const auto lims = [&lim](double lo, double hi) {
     return lim ? std::vector<double>{lo, hi} : std::vector<double>{};
   };
   const RunLimits l = lim.value_or(RunLimits{});
   const auto input = [&](const char* label, const char* col, double lo, double hi) {
-    return Panel{label, {{c(col), kBlack, Stroke::kSolid, col}}, lims(lo, hi), kNoMarker, "",
-                 false};
+    return Panel(label, {{c(col), C::kBlack, S::kSolid, 1.2, col}}, lims(lo, hi));
   };
   fig5.panels = {input("a (rad)", "a", -l.flap_max_rad, l.flap_max_rad),
                  input("b (rad)", "b", -l.flap_max_rad, l.flap_max_rad),
                  input("δcol", "dcol", l.dcol_min, l.dcol_max),
                  input("δped", "dped", l.dped_min, l.dped_max),
                  input("tension F (N)", "F", l.tension_min_N, l.tension_max_N)};
-  fig5.legend = {{{}, kBlack, Stroke::kSolid, "input"}};
-  if (lim) fig5.legend.push_back({{}, kOrange, Stroke::kDashed, "limit"});
-  written.push_back(Render(fig5, t, out_dir, format));
+  fig5.legend = {{{}, C::kBlack, S::kSolid, 1.2, "input"}};
+  if (lim) fig5.legend.push_back({{}, C::kOrange, S::kLongDash, 1.0, "limit"});
+  figures.push_back(finish(std::move(fig5)));
 
-  // Tracking errors against the deck, the settle time marked.
+  // Tracking errors against the deck, the settle time marked; each curve of a panel has
+  // its own line style.
   char settle_label[48];
-  std::snprintf(settle_label, sizeof settle_label, "settle %.3g s", settle);
-  Figure err{"tracking_errors", TrackingErrorsSize(),
-             "Tracking errors against the deck", 1, {}};
-  err.panels.push_back({"attitude error (deg)",
-                        {{Difference(c("phi"), c("phi_s"), kDeg), kBlue, Stroke::kSolid, "φ − φs"},
-                         {Difference(c("theta"), c("theta_s"), kDeg), kRed, Stroke::kSolid,
-                          "θ − θs"},
-                         {Difference(c("psi"), c("psi_s"), kDeg), kGreen, Stroke::kSolid,
-                          "ψ − ψs"}},
-                        {},
-                        settle,
-                        settle_label});
+  std::snprintf(settle_label, sizeof settle_label, "settle %.3g s", run.settle_s);
+  const FigureMarker settle{FigureMarker::Kind::kSettle, run.settle_s, settle_label};
+  FigurePlan err =
+      Plan("tracking_errors", TrackingErrorsSize(), "Tracking errors against the deck", 1);
+  err.panels.push_back(Panel(
+       "attitude error (deg)",
+       {{Difference(c("phi"), c("phi_s"), kDeg), C::kBlue, S::kSolid, 1.2, "φ − φs"},
+        {Difference(c("theta"), c("theta_s"), kDeg), C::kRed, S::kLongDash, 1.6, "θ − θs"},
+        {Difference(c("psi"), c("psi_s"), kDeg), C::kGreen, S::kShortDash, 1.6, "ψ − ψs"}},
+       {}, {settle}, true));
   // Height error against z_S − h_d (the commanded height above the deck anchor).
   std::vector<double> z_err(t.size());
   const std::vector<double>&z = c("z"), &z_s = c("z_s");
   for (size_t i = 0; i < t.size(); ++i) z_err[i] = (z[i] - (z_s[i] - run.h_d_m)) * 1e3;
-  err.panels.push_back(
-      {"height error (mm)", {{z_err, kBlack, Stroke::kSolid, "z − (zs − hd)"}}, {}, settle,
-       settle_label});
-  err.panels.push_back({"position over deck (m)",
-                        {{Difference(c("x"), c("x_s"), 1.0), kBlue, Stroke::kSolid, "x − xs"},
-                         {Difference(c("y"), c("y_s"), 1.0), kRed, Stroke::kSolid, "y − ys"}},
-                        {},
-                        settle,
-                        settle_label});
-  written.push_back(Render(err, t, out_dir, format));
+  err.panels.push_back(Panel("height error (mm)",
+                             {{z_err, C::kBlack, S::kSolid, 1.2, "z − (zs − hd)"}}, {},
+                             {settle}, true));
+  err.panels.push_back(Panel(
+       "position over deck (m)",
+       {{Difference(c("x"), c("x_s"), 1.0), C::kBlue, S::kSolid, 1.2, "x − xs"},
+        {Difference(c("y"), c("y_s"), 1.0), C::kRed, S::kLongDash, 1.6, "y − ys"}},
+       {}, {settle}, true));
+  figures.push_back(finish(std::move(err)));
+  return figures;
+}
+
+std::vector<std::string> WriteFigures(const RunData& run, const std::string& out_dir,
+                                      FigureFormat format) {
+  std::vector<std::string> written;
+  for (const FigurePlan& plan : PlanFigures(run)) {
+    written.push_back(RenderFigure(plan, run.Column("t"), out_dir, format));
+  }
   return written;
 }
 

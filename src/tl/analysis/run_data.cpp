@@ -1,6 +1,7 @@
 #include "tl/analysis/run_data.h"
 
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -60,6 +61,10 @@ void ReadSummary(const std::string& path, RunData* run) {
   if (j.contains("scenario") && j["scenario"].is_string()) run->scenario = j["scenario"];
   number(j, "settle_s", &run->settle_s);
   number(j, "h_d_m", &run->h_d_m);
+  if (j.contains("status") && j["status"].is_string()) run->status = j["status"];
+  if (j.contains("reason") && j["reason"].is_string()) run->reason = j["reason"];
+  double stop_s = 0.0;
+  if (number(j, "sim_time_s", &stop_s)) run->sim_time_s = stop_s;
   if (j.contains("r_hc_m")) {
     const nlohmann::json& r = j["r_hc_m"];
     if (!r.is_array() || r.size() != 3 || !r[0].is_number() || !r[1].is_number() ||
@@ -98,6 +103,34 @@ const std::vector<double>& RunData::Column(std::string_view name) const {
   const std::vector<double>* c = Find(name);
   if (c == nullptr) throw AnalysisError(csv_path + ": no column '" + std::string(name) + "'");
   return *c;
+}
+
+double RunData::stop_time_s() const {
+  if (sim_time_s && std::isfinite(*sim_time_s)) return *sim_time_s;
+  const std::vector<double>* t = Find("t");
+  return t == nullptr || t->empty() ? 0.0 : t->back();
+}
+
+bool RunData::has_deck_estimate() const {
+  static constexpr std::string_view kPairs[][2] = {{"x_s_est", "x_s"},
+                                                   {"y_s_est", "y_s"},
+                                                   {"z_s_est", "z_s"},
+                                                   {"phi_s_est", "phi_s"},
+                                                   {"theta_s_est", "theta_s"}};
+  bool finite = false, differs = false;
+  for (const auto& pair : kPairs) {
+    const std::vector<double>* est = Find(pair[0]);
+    if (est == nullptr) return false;
+    const std::vector<double>* truth = Find(pair[1]);
+    for (size_t i = 0; i < est->size(); ++i) {
+      const double e = (*est)[i];
+      if (!std::isfinite(e)) continue;
+      finite = true;
+      // Not a copy of the truth (or there is no truth to compare with).
+      if (truth == nullptr || e != (*truth)[i]) differs = true;
+    }
+  }
+  return finite && differs;
 }
 
 RunData LoadRun(const std::string& dir) {

@@ -39,6 +39,18 @@ struct RunData {
   std::optional<RunLimits> limits;           // summary's `limits`, when recorded
   double h_d_m = 2.0;                        // summary's `h_d_m`: CoM height above anchor
   double r_hc_m[3] = {0.0, 0.0, 0.5};        // summary's `r_hc_m`: cable attachment, body
+  std::string status;                        // summary's `status` ("ok", "diverged"; "" if none)
+  std::string reason;                        // summary's `reason` (why a diverged run stopped)
+  std::optional<double> sim_time_s;          // summary's `sim_time_s`: where the run stopped
+
+  // True when summary.json says the run diverged.
+  bool diverged() const { return status == "diverged"; }
+  // The time the run stopped at (summary's sim_time_s, else the last row's t), s.
+  double stop_time_s() const;
+  // True when the run carries an estimated deck pose that is worth drawing: the columns
+  // x_s_est, y_s_est, z_s_est, phi_s_est, theta_s_est exist, hold a finite value, and
+  // differ from the true pose somewhere (in sensing mode truth they are copies of it).
+  bool has_deck_estimate() const;
 
   // Number of rows.
   size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
