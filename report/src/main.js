@@ -27,7 +27,7 @@ function showRun(run, hook) {
   // A diverged run says so on top; a decimated one says how much of it the page draws.
   const alert = $('alert');
   alert.hidden = !run.stop;
-  alert.textContent = run.stop ? `diverged: ${run.stop.reason} (stopped at t = ${run.stop.t_s} s; red line in the plots)` : '';
+  alert.textContent = run.stop ? `diverged: ${run.stop.reason} (the red line in the plots marks where it stopped)` : '';
   const peaks = Object.values(run.peaks).reduce((n, p) => n + p.t.length, 0);
   $('decimation').textContent = run.decimated
     ? `Decimated for this page: ${run.length} of ${run.rowsTotal} rows (uniform frames for the replay and plots, ` +

@@ -30,6 +30,7 @@ function drawStop(u, stop) {
   const { ctx, bbox } = u;
   ctx.save();
   ctx.strokeStyle = '#c62828';
+  ctx.setLineDash([]);
   ctx.lineWidth = 2 * (window.devicePixelRatio || 1);
   ctx.beginPath();
   ctx.moveTo(x, bbox.top);

@@ -341,7 +341,7 @@ std::vector<FigurePlan> PlanFigures(const RunData& run) {
   // Styles shared by the figures: references wide and dashed under the helicopter, which
   // is thin, solid, black and drawn last; they stay apart in black and white print.
   const auto deck = [](std::vector<double> y) {
-    return FigureCurve{std::move(y), C::kLightBlue, S::kLongDash, 3.0, "deck"};
+    return FigureCurve{std::move(y), C::kLightBlue, S::kLongDash, 4.5, "deck"};
   };
   const auto deck_est = [](std::vector<double> y) {
     return FigureCurve{std::move(y), C::kGreen, S::kDashDot, 1.8, "deck estimate"};
