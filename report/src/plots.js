@@ -7,7 +7,8 @@ import uPlot from 'uplot';
 const DEG = 180 / Math.PI;
 const C = { x: '#1f77b4', y: '#d62728', z: '#2ca02c', w: '#9467bd' };
 
-// The charts: each series takes a column, a scale and a colour; dashed ones are the deck's.
+// The charts: each series takes a column, a scale and a colour; dashed ones are the deck's
+// (drawn first, wide and translucent, so the helicopter's thin solid line stays on top).
 const CHARTS = [
   { id: 'position', title: 'Position, NED (m): helicopter solid, deck dashed', series: [
     ['x', 'x', 1, C.x], ['y', 'y', 1, C.y], ['z', 'z', 1, C.z],
@@ -43,7 +44,9 @@ function drawStop(u, stop) {
 export function createPlots(container, run, onSeek) {
   const charts = [];
   for (const spec of CHARTS) {
-    const present = spec.series.filter(([col]) => run.has(col));
+    // The deck's (dashed) series first, so the helicopter's are drawn over them.
+    const present = spec.series.filter(([col]) => run.has(col))
+      .sort((a, b) => Number(!!b[4]) - Number(!!a[4]));
     if (present.length === 0) continue;
     const box = document.createElement('div');
     box.className = 'plot';
@@ -65,7 +68,9 @@ export function createPlots(container, run, onSeek) {
       series: [
         { label: 't (s)', value: (u, v) => fmt(v) },
         ...present.map(([col, label, , stroke, dashed]) => ({
-          label, stroke, width: 1.5, dash: dashed ? [6, 4] : undefined, value: (u, v) => fmt(v),
+          // References wide, dashed and translucent under the thin solid helicopter.
+          label, stroke: dashed ? `${stroke}99` : stroke, width: dashed ? 3 : 1.25,
+          dash: dashed ? [7, 5] : undefined, value: (u, v) => fmt(v),
           column: col,
         })),
       ],
