@@ -166,7 +166,7 @@ TEST(Report, DataOfAnyLengthStaysUnderItsBoundEvenForNoise) {
   // 4,000 s run at 50 Hz). The page adds its 0.63 MB bundle: data under 4.2 MB keeps the
   // page under 5 MB.
   std::vector<std::string> names{"t"};
-  for (int c = 1; c < 46; ++c) names.push_back("c" + std::to_string(c));
+  for (int c = 1; c < 46; ++c) names.push_back(std::string("c").append(std::to_string(c)));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const tl::RunData run = SyntheticRun(200000, names, [&](size_t, size_t) { return u(rng) * 1e-7; });
