@@ -162,14 +162,15 @@ TEST(Report, DecimatedDataKeepsASingleRowSpikeAndMapsFramesToCsvRows) {
 }
 
 TEST(Report, DataOfAnyLengthStaysUnderItsBoundEvenForNoise) {
-  // The worst case for size: 46 columns of full-width random numbers, 200,000 rows (a
-  // 4,000 s run at 50 Hz). The page adds its 0.63 MB bundle: data under 4.2 MB keeps the
-  // page under 5 MB.
+  // The worst case for size: 46 columns of full-width random numbers, 60,000 rows (a
+  // 1,200 s run at 50 Hz; past 2,000 rows the frames and buckets no longer grow with the
+  // length, so more rows only cost time). The page adds its 0.63 MB bundle: data under
+  // 4.2 MB keeps the page under 5 MB.
   std::vector<std::string> names{"t"};
   for (int c = 1; c < 46; ++c) names.push_back(std::string("c").append(std::to_string(c)));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const tl::RunData run = SyntheticRun(200000, names, [&](size_t, size_t) { return u(rng) * 1e-7; });
+  const tl::RunData run = SyntheticRun(60000, names, [&](size_t, size_t) { return u(rng) * 1e-7; });
   const std::string data = tl::ReportDataJson({run});
   EXPECT_LT(data.size(), 4'200'000u);
   EXPECT_LT(tl::ReportHtml(data).size(), 5'000'000u);
