@@ -1,12 +1,14 @@
 // Time-series plots (uPlot) of the main states and inputs. Their cursor follows the
 // replay's time, and their legends show the plotted values at that time; a click on a
-// plot seeks the replay there.
+// plot seeks the replay there. A decimated run plots its frames and its columns' peaks
+// (Run.aligned); a diverged run's stop time is a red vertical line.
 import uPlot from 'uplot';
 
 const DEG = 180 / Math.PI;
 const C = { x: '#1f77b4', y: '#d62728', z: '#2ca02c', w: '#9467bd' };
 
-// The charts: each series takes a column, a scale and a colour; dashed ones are the deck's.
+// The charts: each series takes a column, a scale and a colour; dashed ones are the deck's
+// (drawn first, wide and translucent, so the helicopter's thin solid line stays on top).
 const CHARTS = [
   { id: 'position', title: 'Position, NED (m): helicopter solid, deck dashed', series: [
     ['x', 'x', 1, C.x], ['y', 'y', 1, C.y], ['z', 'z', 1, C.z],
@@ -22,37 +24,63 @@ const CHARTS = [
 
 const fmt = (v) => (v == null || Number.isNaN(v) ? '—' : Number(v).toPrecision(6));
 
+// A diverged run's stop: a red vertical line across the plot at stop.t_s.
+function drawStop(u, stop) {
+  if (!stop || !Number.isFinite(stop.t_s)) return;
+  const x = Math.round(u.valToPos(stop.t_s, 'x', true));
+  const { ctx, bbox } = u;
+  ctx.save();
+  ctx.strokeStyle = '#c62828';
+  ctx.setLineDash([]);
+  ctx.lineWidth = 2 * (window.devicePixelRatio || 1);
+  ctx.beginPath();
+  ctx.moveTo(x, bbox.top);
+  ctx.lineTo(x, bbox.top + bbox.height);
+  ctx.stroke();
+  ctx.restore();
+}
+
 // Builds the charts in container; returns {setIndex(i)}.
 export function createPlots(container, run, onSeek) {
   const charts = [];
   for (const spec of CHARTS) {
-    const present = spec.series.filter(([col]) => run.has(col));
+    // The deck's (dashed) series first, so the helicopter's are drawn over them.
+    const present = spec.series.filter(([col]) => run.has(col))
+      .sort((a, b) => Number(!!b[4]) - Number(!!a[4]));
     if (present.length === 0) continue;
     const box = document.createElement('div');
     box.className = 'plot';
     box.id = `plot-${spec.id}`;
     box.innerHTML = `<h3>${spec.title}</h3>`;
     container.appendChild(box);
-    const data = [run.t];
-    for (const [col, , scale] of present) {
-      data.push(scale === 1 ? run.col(col) : run.col(col).map((v) => (v == null ? null : v * scale)));
-    }
+    const al = run.aligned(present.map(([col]) => col));
+    const data = [al.t];
+    present.forEach(([, , scale], s) => {
+      data.push(scale === 1 ? al.ys[s] : al.ys[s].map((v) => (v == null ? v : v * scale)));
+    });
     const opts = {
       width: Math.max(380, box.clientWidth - 8 || 420),
       height: 220,
       cursor: { y: false, drag: { x: false, y: false } },
-      scales: { x: { time: false } },
+      // A diverged run's axis reaches its stop time (the last row may be just before it).
+      scales: { x: { time: false, range: (u, lo, hi) => [lo, Math.max(hi, run.stop?.t_s ?? hi)] } },
       axes: [{ label: 't (s)' }, {}],
       series: [
         { label: 't (s)', value: (u, v) => fmt(v) },
         ...present.map(([col, label, , stroke, dashed]) => ({
-          label, stroke, width: 1.5, dash: dashed ? [6, 4] : undefined, value: (u, v) => fmt(v),
+          // References wide, dashed and translucent under the thin solid helicopter.
+          label, stroke: dashed ? `${stroke}99` : stroke, width: dashed ? 3 : 1.25,
+          dash: dashed ? [7, 5] : undefined, value: (u, v) => fmt(v),
           column: col,
         })),
       ],
+      hooks: { draw: [(u) => drawStop(u, run.stop)] },
     };
     const u = new uPlot(opts, data, box);
-    u.over.addEventListener('click', () => { if (u.cursor.idx != null) onSeek(u.cursor.idx); });
+    u.frameAt = al.frameAt;
+    u.over.addEventListener('click', () => {
+      if (u.cursor.idx != null) onSeek(run.indexAt(u.data[0][u.cursor.idx]));
+    });
     u.over.addEventListener('mouseleave', () => setTimeout(() => sync(u), 0));
     charts.push(u);
   }
@@ -60,7 +88,8 @@ export function createPlots(container, run, onSeek) {
   // The cursor line at the replay's time, and the legend at exactly its row.
   const sync = (u) => {
     u.setCursor({ left: u.valToPos(run.t[index], 'x'), top: 10 });
-    if (u.cursor.idx !== index) u.setLegend({ idx: index });
+    const idx = u.frameAt[index];
+    if (u.cursor.idx !== idx) u.setLegend({ idx });
   };
   window.addEventListener('resize', () => {
     for (const u of charts) u.setSize({ width: Math.max(380, u.root.parentNode.clientWidth - 8), height: 220 });
