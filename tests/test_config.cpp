@@ -745,6 +745,8 @@ TEST(Hardening, MalformedOrAmbiguousYamlIsRefused) {
   ExpectBad("sim:\n  duration_s: 2\ndescription: 'it is\n", 3, "", "never closed");
   // One document only.
   ExpectBad("sim:\n  duration_s: 2\n---\nsim:\n  duration_s: 3\n", 0, "", "second YAML document");
+  // Nesting deep enough to exhaust a recursive parser.
+  ExpectBad("a: " + std::string(100000, '['), 0, "", "nested too deeply");
   // A document end marker alone is fine.
   EXPECT_NO_THROW(tl::LoadScenarioText("sim:\n  duration_s: 2\n...\n", kFile, "", "t"));
   // Typing: a string is a string in the file and in --set alike.

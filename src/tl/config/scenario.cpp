@@ -14,6 +14,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "tl/config/builtin_scenarios.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
@@ -600,6 +602,8 @@ YAML::Node ParseDocument(const std::string& yaml, const std::string& file) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(yaml);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ConfigError(where + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: nested too deeply");
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + Quoted(e.msg, 120));
   }
