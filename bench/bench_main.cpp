@@ -19,14 +19,14 @@ struct Fixture {
   tl::DeckState deck = tl::DeckAt(s.ship, 0.37);
   tl::HelicopterEstimate est;
   tl::CableMeasurement cable;
-  tl::Vec3 l_B;
+  tl::Vec3 l_H;
   Fixture() {
     x.segment<3>(tl::idx::kEuler) << 0.03, -0.02, 0.01;
     x.segment<3>(tl::idx::kVel) << 0.1, -0.05, 0.02;
     x.segment<3>(tl::idx::kRate) << 0.05, 0.02, -0.01;
     const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
     const tl::CableGeometry c = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
-    l_B = c.l_B;
+    l_H = c.l_H;
     est = tl::TrueEstimate(x, R);
     cable = tl::TrueCable(c);
   }
@@ -49,7 +49,7 @@ void BM_LlcStep(benchmark::State& st) {
   tl::PositionReference ref;
   ref.p_N = tl::Vec3(0.05, -0.02, -2.0);
   for (auto _ : st) {
-    benchmark::DoNotOptimize(llc.Update(f.est, ref, -0.04, 50.0, f.l_B));
+    benchmark::DoNotOptimize(llc.Update(f.est, ref, -0.04, 50.0, f.l_H));
     benchmark::ClobberMemory();
   }
 }
@@ -81,7 +81,7 @@ void BM_Run20s(benchmark::State& st, const char* scenario) {
     st.ResumeTiming();
     tl::CsvTrajectoryWriter csv(dir);
     const tl::RunResult r = tl::Simulate(s, &csv);
-    csv.Commit();
+    if (!csv.Commit()) st.SkipWithError("trajectory.csv: write failed");
     if (!r.ok) st.SkipWithError(r.reason.c_str());
   }
   st.counters["real_time_factor"] =

@@ -10,12 +10,13 @@
 
 #include "temp_dir.h"
 #include "tl/config/scenario.h"
+#include "tl/common/units.h"
 #include "tl/sim/output.h"
 #include "tl/sim/simulator.h"
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using tl::kDegPerRad;
 
 std::string Slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -61,9 +62,9 @@ TEST(ClosedLoopMeasured, PaperMeasuredMeetsTheIssueBounds) {
   const tl::RunResult r = tl::Simulate(s, nullptr);
   ASSERT_TRUE(r.ok) << r.reason;
   const tl::WindowMetrics& m = r.settled;
-  EXPECT_LE(m.est.deck_att_rad[0].rms() * kDeg, 0.2);
-  EXPECT_LE(m.est.deck_att_rad[1].rms() * kDeg, 0.2);
-  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 1.0) << "axis " << i;
+  EXPECT_LE(m.est.deck_att_rad[0].rms() * kDegPerRad, 0.2);
+  EXPECT_LE(m.est.deck_att_rad[1].rms() * kDegPerRad, 0.2);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDegPerRad, 1.0) << "axis " << i;
   EXPECT_LE(m.max_abs_z_err_m, 0.03);
   EXPECT_EQ(m.hlc_failures, 0);
   EXPECT_EQ(m.est.not_ready_ticks, 0);
@@ -79,13 +80,13 @@ TEST(ClosedLoopMeasured, DeckAngleDropoutOf2sIsPredictedThroughAndCounted) {
   const tl::RunResult r = tl::Simulate(s, nullptr);
   ASSERT_TRUE(r.ok) << r.reason;
   const tl::WindowMetrics& m = r.settled;
-  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 2.0) << "axis " << i;
+  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDegPerRad, 2.0) << "axis " << i;
   EXPECT_EQ(m.est.dropouts, 100);
   EXPECT_EQ(r.whole.est.dropouts, 100);
   EXPECT_EQ(m.est.not_ready_ticks, 0);
   // The gap shows in the deck filter's error but stays small.
-  EXPECT_LE(m.est.deck_att_rad[0].max_abs * kDeg, 1.0);
-  EXPECT_LE(m.est.deck_att_rad[1].max_abs * kDeg, 1.0);
+  EXPECT_LE(m.est.deck_att_rad[0].max_abs * kDegPerRad, 1.0);
+  EXPECT_LE(m.est.deck_att_rad[1].max_abs * kDegPerRad, 1.0);
 }
 
 // Same seed, same bytes; another seed, other noise.

@@ -6,17 +6,18 @@
 #include <vector>
 
 #include "tl/config/scenario.h"
+#include "tl/common/units.h"
 #include "tl/sim/linearize.h"
 #include "tl/sim/simulator.h"
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using tl::kDegPerRad;
 
 // The issues' bounds over t >= settle: attitude 0.5 deg per axis, height 1 cm, the
 // paper's excursion bounds 0.4 m in x and 0.2 m in y; every E21 solve met its moment.
 void ExpectIssueBounds(const tl::Scenario& s, const tl::WindowMetrics& m) {
-  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDeg, 0.5) << "axis " << i;
+  for (int i = 0; i < 3; ++i) EXPECT_LE(m.max_abs_att_err_rad[i] * kDegPerRad, 0.5) << "axis " << i;
   EXPECT_LE(m.max_abs_z_err_m, 0.01);
   EXPECT_LE(m.max_abs_x_rel_m, 0.4);
   EXPECT_LE(m.max_abs_y_rel_m, 0.2);
@@ -104,7 +105,7 @@ TEST(ClosedLoopDivergence, NonFiniteAndSingularStatesStopTheRunCleanly) {
   EXPECT_FALSE(r.reason.empty());
   for (const tl::LogRow& row : rows.rows) {
     ASSERT_TRUE(row.x.allFinite());
-    ASSERT_LT(std::abs(row.x[tl::idx::kEuler + 1]), (90.0 - 5.0) / kDeg);
+    ASSERT_LT(std::abs(row.x[tl::idx::kEuler + 1]), (90.0 - 5.0) / kDegPerRad);
   }
 }
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "tl/estimation/deck_estimator.h"
+#include "tl/common/units.h"
 #include "tl/sensors/sensor_channel.h"
 #include "tl/ship/deck_motion.h"
 
@@ -29,7 +30,7 @@
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using tl::kRadPerDeg;
 constexpr double kTick = 0.02;
 using tl::DeckChannel;
 using tl::DeckEstimator;
@@ -83,8 +84,8 @@ struct Feed {
   double pos_bias_m = 0.0;
   double pos_colored_sigma_m = 0.0;  // first-order Gauss-Markov noise on x, y, z (1 sigma)
   double pos_colored_tau_s = 1.0;    // its correlation time
-  double att_sigma_rad = 0.1 * kDeg;
-  double yaw_sigma_rad = 0.1 * kDeg;
+  double att_sigma_rad = 0.1 * kRadPerDeg;
+  double yaw_sigma_rad = 0.1 * kRadPerDeg;
   int yaw_every = 5;
   int latency_ticks = 0;
   long long drop_from = -1, drop_to = -1;
@@ -120,22 +121,24 @@ void RunFeed(const Feed& feed, DeckEstimator* f, const Observer& observe) {
         }
       }
       const Vec3 p = d.p_NS_N + Bias(feed, tm) + colored;
+      // Gate rejections are this harness's data, counted by the filter's health; the tests
+      // below judge the estimates, so the per-sample statuses are not needed here.
       for (int a = 0; a < 3; ++a) {
-        f->Update(static_cast<DeckChannel>(tl::kDeckX + a), m, p[a] + feed.pos_sigma_m * noise());
+        (void)f->Update(static_cast<DeckChannel>(tl::kDeckX + a), m, p[a] + feed.pos_sigma_m * noise());
       }
       const bool dropped = m >= feed.drop_from && m < feed.drop_to;
       const double nr = noise(), np = noise();
       if (!dropped) {
-        f->Update(tl::kDeckRoll, m, d.euler_rad[0] + feed.att_sigma_rad * nr);
-        f->Update(tl::kDeckPitch, m, d.euler_rad[1] + feed.att_sigma_rad * np);
+        (void)f->Update(tl::kDeckRoll, m, d.euler_rad[0] + feed.att_sigma_rad * nr);
+        (void)f->Update(tl::kDeckPitch, m, d.euler_rad[1] + feed.att_sigma_rad * np);
       }
       if (m % feed.yaw_every == 0) {
-        f->Update(tl::kDeckYaw, m, d.euler_rad[2] + feed.yaw_sigma_rad * noise());
+        (void)f->Update(tl::kDeckYaw, m, d.euler_rad[2] + feed.yaw_sigma_rad * noise());
       }
     }
     // Prediction at the current tick.
     DeckState est;
-    f->Predict(k, &est);
+    (void)f->Predict(k, &est);
     DeckState truth = tl::DeckAt(feed.deck, k * kTick);
     DeckState biased = truth;
     biased.p_NS_N += Bias(feed, k * kTick);
@@ -168,8 +171,8 @@ void Print(const char* name, const Errors& e) {
       "[%s] RMS: z %.2f mm, vz %.2f mm/s, az %.1f mm/s^2 | roll %.4f deg, pitch %.4f deg, "
       "roll rate %.4f deg/s, roll acc %.3f deg/s^2 | x %.2f mm, yaw %.4f deg\n",
       name, 1e3 * e.pos[2].value(), 1e3 * e.vel[2].value(), 1e3 * e.acc[2].value(),
-      e.eul[0].value() / kDeg, e.eul[1].value() / kDeg, e.rate[0].value() / kDeg,
-      e.eacc[0].value() / kDeg, 1e3 * e.pos[0].value(), e.eul[2].value() / kDeg);
+      e.eul[0].value() / kRadPerDeg, e.eul[1].value() / kRadPerDeg, e.rate[0].value() / kRadPerDeg,
+      e.eacc[0].value() / kRadPerDeg, 1e3 * e.pos[0].value(), e.eul[2].value() / kRadPerDeg);
 }
 
 // The multisine deck of the tests: two lines per degree of freedom, each dof its own.
@@ -179,9 +182,9 @@ tl::DeckMotionParams MultisineDeck() {
   d.terms[tl::kSurge] = {{0.1, 0.1, 0.0}, {0.03, 0.23, 0.5}};
   d.terms[tl::kSway] = {{0.15, 0.12, 0.2}, {0.05, 0.3, 1.1}};
   d.terms[tl::kHeave] = {{0.3, 0.1, 0.0}, {0.1, 0.23, 1.0}};
-  d.terms[tl::kRoll] = {{4.0 * kDeg, 0.12, 0.0}, {1.5 * kDeg, 0.3, 0.7}};
-  d.terms[tl::kPitch] = {{2.0 * kDeg, 0.15, 0.4}, {0.7 * kDeg, 0.35, 2.0}};
-  d.terms[tl::kYaw] = {{1.0 * kDeg, 0.05, 0.0}, {0.3 * kDeg, 0.13, 0.3}};
+  d.terms[tl::kRoll] = {{4.0 * kRadPerDeg, 0.12, 0.0}, {1.5 * kRadPerDeg, 0.3, 0.7}};
+  d.terms[tl::kPitch] = {{2.0 * kRadPerDeg, 0.15, 0.4}, {0.7 * kRadPerDeg, 0.35, 2.0}};
+  d.terms[tl::kYaw] = {{1.0 * kRadPerDeg, 0.05, 0.0}, {0.3 * kRadPerDeg, 0.13, 0.3}};
   return d;
 }
 
@@ -328,16 +331,16 @@ TEST(DeckEstimator, PaperDeckWithNoise) {
   std::printf("[paper] frequencies within 1%% for good from %.2f s, worst |omega - pi| after "
               "10 s %.4f rad/s, healthy from %.2f s\n",
               conv.since * kTick, worst_freq_err, healthy_since * kTick);
-  EXPECT_LT(e.eul[0].value(), 0.035 * kDeg);
-  EXPECT_LT(e.eul[1].value(), 0.035 * kDeg);
-  EXPECT_LT(e.eul[0].max_abs, 0.15 * kDeg);
-  EXPECT_LT(e.rate[0].value(), 0.1 * kDeg);
-  EXPECT_LT(e.eacc[0].value(), 0.3 * kDeg);
+  EXPECT_LT(e.eul[0].value(), 0.035 * kRadPerDeg);
+  EXPECT_LT(e.eul[1].value(), 0.035 * kRadPerDeg);
+  EXPECT_LT(e.eul[0].max_abs, 0.15 * kRadPerDeg);
+  EXPECT_LT(e.rate[0].value(), 0.1 * kRadPerDeg);
+  EXPECT_LT(e.eacc[0].value(), 0.3 * kRadPerDeg);
   EXPECT_LT(e.pos[2].value(), 0.004);
   EXPECT_LT(e.vel[2].value(), 0.01);
   EXPECT_LT(e.acc[2].value(), 0.03);
   EXPECT_LT(e.pos[0].value(), 0.004);      // x: constant 0 plus the bias
-  EXPECT_LT(e.eul[2].value(), 0.04 * kDeg);  // yaw: constant 0 at 10 Hz
+  EXPECT_LT(e.eul[2].value(), 0.04 * kRadPerDeg);  // yaw: constant 0 at 10 Hz
   EXPECT_GE(conv.since, 0);
   EXPECT_LT(conv.since * kTick, 6.0);
   EXPECT_LT(worst_freq_err, 0.02);
@@ -388,9 +391,9 @@ TEST(DeckEstimator, MultisineDeckTwoModes) {
       {tl::kDeckX, 0.005, 0.0065, 0.0045, 170.0, 0.025},
       {tl::kDeckY, 0.005, 0.007, 0.008, 60.0, 0.025},
       {tl::kDeckZ, 0.005, 0.008, 0.0055, 60.0, 0.025},
-      {tl::kDeckRoll, 0.04 * kDeg, 0.08 * kDeg, 0.07 * kDeg, 60.0, 0.025},
-      {tl::kDeckPitch, 0.04 * kDeg, 0.075 * kDeg, 0.08 * kDeg, 40.0, 0.025},
-      {tl::kDeckYaw, 0.07 * kDeg, 0.08 * kDeg, 0.025 * kDeg, 1e9, 0.06},
+      {tl::kDeckRoll, 0.04 * kRadPerDeg, 0.08 * kRadPerDeg, 0.07 * kRadPerDeg, 60.0, 0.025},
+      {tl::kDeckPitch, 0.04 * kRadPerDeg, 0.075 * kRadPerDeg, 0.08 * kRadPerDeg, 40.0, 0.025},
+      {tl::kDeckYaw, 0.07 * kRadPerDeg, 0.08 * kRadPerDeg, 0.025 * kRadPerDeg, 1e9, 0.06},
   };
   for (const Bound& b : bounds) {
     Feed feed;
@@ -419,7 +422,7 @@ TEST(DeckEstimator, MultisineDeckTwoModes) {
     const Rms& value = b.c < 3 ? e.pos[a] : e.eul[a];
     const Rms& rate = b.c < 3 ? e.vel[a] : e.rate[a];
     const Rms& acc = b.c < 3 ? e.acc[a] : e.eacc[a];
-    const double unit = b.c < 3 ? 1e3 : 1.0 / kDeg;
+    const double unit = b.c < 3 ? 1e3 : 1.0 / kRadPerDeg;
     std::printf("[multisine] channel %d: RMS value %.4f, rate %.4f, acc %.4f (%s) over "
                 "150-300 s; omega %.4f/%.4f vs %.4f/%.4f, within 3%% for good from %.0f s, "
                 "worst over 200-300 s %.2f %%\n",
@@ -465,13 +468,13 @@ TEST(DeckEstimator, MisconfiguredModesStayBounded) {
     RunFeed(feed, &f, Collect(&single, std::llround(100.0 / kTick)));
   }
   Print("one mode, two lines", single);
-  EXPECT_LT(spare.eul[0].value(), 0.04 * kDeg);
-  EXPECT_LT(spare.eacc[0].value(), 1.0 * kDeg);
+  EXPECT_LT(spare.eul[0].value(), 0.04 * kRadPerDeg);
+  EXPECT_LT(spare.eacc[0].value(), 1.0 * kRadPerDeg);
   EXPECT_LT(spare.pos[2].value(), 0.005);
   EXPECT_LT(spare.acc[2].value(), 0.1);
   EXPECT_NEAR(spare_freq, kPi, 0.03);  // the mode on the line
-  EXPECT_LT(single.eul[0].value(), 0.25 * kDeg);  // 0.33 deg without covariance inflation
-  EXPECT_LT(single.eacc[0].value(), 8.0 * kDeg);
+  EXPECT_LT(single.eul[0].value(), 0.25 * kRadPerDeg);  // 0.33 deg without covariance inflation
+  EXPECT_LT(single.eacc[0].value(), 8.0 * kRadPerDeg);
   EXPECT_LT(single.pos[2].value(), 0.05);
   EXPECT_LT(single.acc[2].value(), 0.3);
 }
@@ -495,12 +498,12 @@ TEST(DeckEstimator, LatencyIsPredictedThrough) {
   }
   std::printf("[latency] RMS at the fusion tick, 0 vs 5 ticks late: roll %.4f vs %.4f deg, "
               "z %.2f vs %.2f mm, roll acc %.3f vs %.3f deg/s^2\n",
-              roll[0] / kDeg, roll[1] / kDeg, 1e3 * z[0], 1e3 * z[1], roll_acc[0] / kDeg,
-              roll_acc[1] / kDeg);
+              roll[0] / kRadPerDeg, roll[1] / kRadPerDeg, 1e3 * z[0], 1e3 * z[1], roll_acc[0] / kRadPerDeg,
+              roll_acc[1] / kRadPerDeg);
   EXPECT_LT(roll[1], 1.25 * roll[0]);
   EXPECT_LT(z[1], 1.25 * z[0]);
   EXPECT_LT(roll_acc[1], 1.25 * roll_acc[0]);
-  EXPECT_LT(roll[1], 0.035 * kDeg);
+  EXPECT_LT(roll[1], 0.035 * kRadPerDeg);
 }
 
 // Test 6: roll/pitch samples stop for 4 s after convergence. The closed-form prediction
@@ -534,12 +537,12 @@ TEST(DeckEstimator, DropoutCoastsThenGoesStaleThenRecovers) {
   });
   std::printf("[dropout] max roll/pitch error: first 2 s of the gap %.4f deg, 4 s %.4f deg, "
               "from 1 s after it %.4f deg; coast at 2 s %.2f s; healthy again %.2f s after\n",
-              gap_err_2s / kDeg, gap_err_4s / kDeg, after_err / kDeg, coast_at_2s,
+              gap_err_2s / kRadPerDeg, gap_err_4s / kRadPerDeg, after_err / kRadPerDeg, coast_at_2s,
               (healthy_again - drop_to) * kTick);
   // Seeds 1-12 give at most 0.085 deg (2 s), 0.14 deg (4 s) and 0.085 deg (after).
-  EXPECT_LT(gap_err_2s, 0.15 * kDeg);
-  EXPECT_LT(gap_err_4s, 0.25 * kDeg);
-  EXPECT_LT(after_err, 0.12 * kDeg);
+  EXPECT_LT(gap_err_2s, 0.15 * kRadPerDeg);
+  EXPECT_LT(gap_err_4s, 0.25 * kRadPerDeg);
+  EXPECT_LT(after_err, 0.12 * kRadPerDeg);
   EXPECT_NEAR(coast_at_2s, 2.02, 1e-9);  // last fused roll/pitch sample at tick drop_from - 1
   EXPECT_TRUE(healthy_at_2s);
   EXPECT_TRUE(healthy_at_2_9s);
@@ -565,12 +568,12 @@ TEST(DeckEstimator, GateRejectsAnOutlier) {
     if (k == outlier_tick) {
       status = with.Update(tl::kDeckZ, k, z + 1.0);
     } else {
-      with.Update(tl::kDeckZ, k, z);
-      without.Update(tl::kDeckZ, k, z);
+      (void)with.Update(tl::kDeckZ, k, z);
+      (void)without.Update(tl::kDeckZ, k, z);
     }
     DeckState a, b;
-    with.Predict(k, &a);
-    without.Predict(k, &b);
+    (void)with.Predict(k, &a);
+    (void)without.Predict(k, &b);
     diff_p = std::max(diff_p, std::abs(a.p_NS_N.z() - b.p_NS_N.z()));
     diff_v = std::max(diff_v, std::abs(a.v_NS_N.z() - b.v_NS_N.z()));
     diff_a = std::max(diff_a, std::abs(a.a_NS_N.z() - b.a_NS_N.z()));
@@ -587,7 +590,7 @@ TEST(DeckEstimator, GateRejectsAnOutlier) {
   EXPECT_LT(diff_a, 0.003);
   // Before warm-up the same outlier is fused.
   DeckEstimator early(OneMode(2.4));
-  for (long long k = 0; k < 10; ++k) early.Update(tl::kDeckZ, k, 0.0);
+  for (long long k = 0; k < 10; ++k) (void)early.Update(tl::kDeckZ, k, 0.0);
   EXPECT_EQ(early.Update(tl::kDeckZ, 10, 1.0), DeckUpdateStatus::kFused);
   EXPECT_EQ(early.health(10).rejected, 0);
 }
@@ -603,9 +606,9 @@ TEST(DeckEstimator, LastingStepIsFollowed) {
   double err_after = 0.0, worst_freq_err = 0.0;
   for (long long k = 0; k <= std::llround(30.0 / kTick); ++k) {
     const double z = tl::DeckAt(deck, k * kTick).p_NS_N.z() + (k >= step_tick ? 0.3 : 0.0);
-    f.Update(tl::kDeckZ, k, z + 0.015 * noise());
+    (void)f.Update(tl::kDeckZ, k, z + 0.015 * noise());
     DeckState d;
-    f.Predict(k, &d);
+    (void)f.Predict(k, &d);
     if (k >= step_tick + 25) err_after = std::max(err_after, std::abs(d.p_NS_N.z() - z));
     if (k >= step_tick) {
       worst_freq_err = std::max(worst_freq_err, std::abs(f.frequency_radps(tl::kDeckZ, 0) - kPi));
@@ -651,7 +654,7 @@ TEST(DeckEstimator, Deterministic) {
 TEST(DeckEstimator, StaticDeckAtTheYawSeam) {
   const std::array<double, tl::kNumDeckChannels> value{10.0, -5.0, 3.0, 0.02, -0.01, kPi - 0.001};
   const std::array<double, tl::kNumDeckChannels> sigma{0.015, 0.015, 0.015,
-                                                       0.1 * kDeg, 0.1 * kDeg, 0.1 * kDeg};
+                                                       0.1 * kRadPerDeg, 0.1 * kRadPerDeg, 0.1 * kRadPerDeg};
   DeckEstimatorParams p = OneMode(3.0);
   p.num_modes = 2;
   p.initial_freq_radps[1] = 1.0;
@@ -663,14 +666,14 @@ TEST(DeckEstimator, StaticDeckAtTheYawSeam) {
     for (int c = 0; c < tl::kNumDeckChannels; ++c) {
       if (c == tl::kDeckYaw && k % 5 != 0) continue;
       const double v = value[c] + sigma[c] * noise();
-      f.Update(static_cast<DeckChannel>(c), k, c == tl::kDeckYaw ? tl::WrapAngle(v) : v);
+      (void)f.Update(static_cast<DeckChannel>(c), k, c == tl::kDeckYaw ? tl::WrapAngle(v) : v);
       for (int i = 0; i < 2; ++i) {
         const double w = f.frequency_radps(static_cast<DeckChannel>(c), i);
         in_range = in_range && w >= p.min_freq_radps && w <= p.max_freq_radps;
       }
     }
     DeckState d;
-    f.Predict(k, &d);
+    (void)f.Predict(k, &d);
     finite = finite && d.p_NS_N.allFinite() && d.v_NS_N.allFinite() && d.a_NS_N.allFinite() &&
              d.euler_rad.allFinite() && d.euler_rate_radps.allFinite() &&
              d.euler_acc_radps2.allFinite();
@@ -685,17 +688,17 @@ TEST(DeckEstimator, StaticDeckAtTheYawSeam) {
   std::printf("[static] RMS error after 10 s: x %.2f y %.2f z %.2f mm, roll %.4f pitch %.4f "
               "yaw %.4f deg; RMS rate vz %.2f mm/s, yaw %.4f deg/s; max |yaw err| %.4f deg\n",
               1e3 * err[0].value(), 1e3 * err[1].value(), 1e3 * err[2].value(),
-              err[3].value() / kDeg, err[4].value() / kDeg, err[5].value() / kDeg,
-              1e3 * rate[2].value(), rate[5].value() / kDeg, err[5].max_abs / kDeg);
+              err[3].value() / kRadPerDeg, err[4].value() / kRadPerDeg, err[5].value() / kRadPerDeg,
+              1e3 * rate[2].value(), rate[5].value() / kRadPerDeg, err[5].max_abs / kRadPerDeg);
   EXPECT_TRUE(finite);
   EXPECT_TRUE(in_range);
   for (int a = 0; a < 3; ++a) {
     EXPECT_LT(err[a].value(), 0.004) << a;
     EXPECT_LT(rate[a].value(), 0.01) << a;
-    EXPECT_LT(err[3 + a].value(), 0.04 * kDeg) << a;
-    EXPECT_LT(rate[3 + a].value(), 0.1 * kDeg) << a;
+    EXPECT_LT(err[3 + a].value(), 0.04 * kRadPerDeg) << a;
+    EXPECT_LT(rate[3 + a].value(), 0.1 * kRadPerDeg) << a;
   }
-  EXPECT_LT(err[5].max_abs, 0.2 * kDeg);  // no excursion at the seam
+  EXPECT_LT(err[5].max_abs, 0.2 * kRadPerDeg);  // no excursion at the seam
   EXPECT_TRUE(f.health(std::llround(120.0 / kTick)).healthy);
 }
 
@@ -713,10 +716,10 @@ TEST(DeckEstimator, StepsAllocateNothing) {
   const long n = tl::testing::AllocationsDuring([&] {
     for (long long k = 0; k < 500; ++k) {
       for (int a = 0; a < 3; ++a) {
-        f.Update(static_cast<DeckChannel>(a), k, truth[k].p_NS_N[a]);
-        f.Update(static_cast<DeckChannel>(3 + a), k, truth[k].euler_rad[a]);
+        (void)f.Update(static_cast<DeckChannel>(a), k, truth[k].p_NS_N[a]);
+        (void)f.Update(static_cast<DeckChannel>(3 + a), k, truth[k].euler_rad[a]);
       }
-      f.Predict(k + 3, &d);
+      (void)f.Predict(k + 3, &d);
       (void)f.health(k);
     }
   });

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "tl/estimation/heli_estimator.h"
+#include "tl/common/units.h"
 #include "tl/sensors/sensor_channel.h"
 #include "tl/sensors/sensor_suite.h"
 
@@ -30,7 +31,7 @@ using tl::HelicopterEstimate;
 using tl::Vec3;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using tl::kRadPerDeg;
 
 // Truth: per-axis sinusoids A sin(w t + c), z a 0.2 m 0.5 Hz heave; Euler angles with a
 // 5 deg 0.5 Hz roll/pitch oscillation and a slow yaw swing.
@@ -46,12 +47,12 @@ Vec3 MaxJerk() { return kAmp.cwiseProduct(kOmega.array().cube().matrix()); }
 Vec3 MeanAccel(double t, double dt) { return (TrueVel(t + dt) - TrueVel(t)) / dt; }
 
 Vec3 TrueEuler(double t) {
-  return {5 * kDeg * std::sin(kPi * t), 5 * kDeg * std::sin(kPi * t + 1.0),
-          0.5 + 10 * kDeg * std::sin(0.4 * t)};
+  return {5 * kRadPerDeg * std::sin(kPi * t), 5 * kRadPerDeg * std::sin(kPi * t + 1.0),
+          0.5 + 10 * kRadPerDeg * std::sin(0.4 * t)};
 }
 Vec3 TrueEulerRate(double t) {
-  return {5 * kDeg * kPi * std::cos(kPi * t), 5 * kDeg * kPi * std::cos(kPi * t + 1.0),
-          10 * kDeg * 0.4 * std::cos(0.4 * t)};
+  return {5 * kRadPerDeg * kPi * std::cos(kPi * t), 5 * kRadPerDeg * kPi * std::cos(kPi * t + 1.0),
+          10 * kRadPerDeg * 0.4 * std::cos(0.4 * t)};
 }
 Vec3 TrueBodyRate(double t) { return tl::EulerRateMatrixInverse(TrueEuler(t)) * TrueEulerRate(t); }
 
@@ -103,10 +104,11 @@ Result Simulate(const Scenario& sc, OnTick&& on_tick) {
   for (long long k = 0; k < ticks; ++k) {
     const double t = k * sc.dt;
     // Sensors on the truth, then the estimator: Step, fuse what was released, estimate.
-    tl::Step(sp.gnss_position, &ss.gnss_position, k, TruePos(t), &gp);
-    tl::Step(sp.gnss_velocity, &ss.gnss_velocity, k, TrueVel(t), &gv);
-    tl::Step(sp.ahrs_euler, &ss.ahrs_euler, k, TrueEuler(t), &ah);
-    tl::Step(sp.body_rates, &ss.body_rates, k, TrueBodyRate(t), &gy);
+    // (Statuses are this harness's plumbing; the status tests below check each of them.)
+    (void)tl::Step(sp.gnss_position, &ss.gnss_position, k, TruePos(t), &gp);
+    (void)tl::Step(sp.gnss_velocity, &ss.gnss_velocity, k, TrueVel(t), &gv);
+    (void)tl::Step(sp.ahrs_euler, &ss.ahrs_euler, k, TrueEuler(t), &ah);
+    (void)tl::Step(sp.body_rates, &ss.body_rates, k, TrueBodyRate(t), &gy);
     double n[3], spare;
     tl::StandardNormalPair(&rng, &n[0], &n[1]);
     tl::StandardNormalPair(&rng, &n[2], &spare);
@@ -114,12 +116,12 @@ Result Simulate(const Scenario& sc, OnTick&& on_tick) {
     const Vec3 a_cmd = MeanAccel(t - sc.dt, sc.dt) +
                        sc.accel_noise_mps2 * Vec3(n[0], n[1], n[2]) +
                        Vec3::Constant(sc.accel_mismatch_mps2 * std::sin(0.5 * t));
-    est.Step(k, a_cmd, gy.value, gy.fresh);
-    if (gp.fresh) est.FuseGnss(gp.measured_tick, &gp.value, nullptr);
-    if (gv.fresh) est.FuseGnss(gv.measured_tick, nullptr, &gv.value);
-    if (ah.fresh) est.FuseAhrs(ah.measured_tick, ah.value);
+    (void)est.Step(k, a_cmd, gy.value, gy.fresh);
+    if (gp.fresh) (void)est.FuseGnss(gp.measured_tick, &gp.value, nullptr);
+    if (gv.fresh) (void)est.FuseGnss(gv.measured_tick, nullptr, &gv.value);
+    if (ah.fresh) (void)est.FuseAhrs(ah.measured_tick, ah.value);
     HelicopterEstimate e;
-    est.Estimate(&e);
+    (void)est.Estimate(&e);
     r.finite = r.finite && e.p_NH_N.allFinite() && e.v_NH_N.allFinite() &&
                e.euler_rad.allFinite();
     r.last = e;
@@ -250,7 +252,7 @@ TEST(HeliEstimator, DeadReckoningMeetsClosedFormBound) {
     const double t = k * dt;
     ASSERT_EQ(est.Step(k, MeanAccel(t - dt, dt), Vec3::Zero(), true), HeliEstimatorStatus::kOk);
     HelicopterEstimate e;
-    est.Estimate(&e);
+    (void)est.Estimate(&e);
     const Vec3 bound = static_cast<double>(k) * per_tick;
     for (int i = 0; i < 3; ++i) {
       ASSERT_LE(std::abs(e.p_NH_N[i] - TruePos(t)[i]), bound[i] + 1e-12) << k << " " << i;
@@ -274,14 +276,14 @@ TEST(HeliEstimator, PiecewiseConstantTruthIsReproducedExactly) {
   for (long long k = 0; k < 1000; ++k) {
     p_hist[k % 8] = p;
     v_hist[k % 8] = v;
-    est.Step(k, a, Vec3::Zero(), true);
+    (void)est.Step(k, a, Vec3::Zero(), true);
     // 10 Hz fixes 4 ticks late (position and velocity).
     if (k >= 4 && (k - 4) % 5 == 0) {
       ASSERT_EQ(est.FuseGnss(k - 4, &p_hist[(k - 4) % 8], &v_hist[(k - 4) % 8]),
                 HeliEstimatorStatus::kOk);
     }
     HelicopterEstimate e;
-    est.Estimate(&e);
+    (void)est.Estimate(&e);
     if (k >= 4) max_err = std::max({max_err, (e.p_NH_N - p).norm(), (e.v_NH_N - v).norm()});
     a = MeanAccel(k * dt, dt);  // the truth over [k, k + 1)
     p += v * dt + 0.5 * a * dt * dt;
@@ -434,11 +436,11 @@ TEST(HeliEstimator, AttitudeBeatsRawAndCompensatesLatency) {
     Scenario sc;
     sc.dt = dt;
     sc.sensors = tl::DefaultSensorSuiteParams(dt);
-    sc.sensors.body_rates.bias.setConstant(0.1 * kDeg);
+    sc.sensors.body_rates.bias.setConstant(0.1 * kRadPerDeg);
     ASSERT_EQ(sc.sensors.ahrs_euler.latency_ticks, 1);
     const Result r = Simulate(sc);
-    const Vec3 att = r.att.rms() / kDeg, raw = r.raw_att.rms() / kDeg;
-    const Vec3 naive = r.naive_att.rms() / kDeg;
+    const Vec3 att = r.att.rms() / kRadPerDeg, raw = r.raw_att.rms() / kRadPerDeg;
+    const Vec3 naive = r.naive_att.rms() / kRadPerDeg;
     std::printf("dt %.2f att rms (deg) %.4f %.4f %.4f raw %.4f %.4f %.4f naive %.4f %.4f\n", dt,
                 att[0], att[1], att[2], raw[0], raw[1], raw[2], naive[0], naive[1]);
     for (int i = 0; i < 3; ++i) EXPECT_LT(att[i], 0.7 * raw[i]) << dt << " " << i;
@@ -506,7 +508,7 @@ TEST(HeliEstimator, LongDropoutStaysFiniteAndRecovers) {
   EXPECT_TRUE(r.finite);
   for (int i = 0; i < 3; ++i) {
     EXPECT_LT(after_pos.max[i], 0.05) << i;
-    EXPECT_LT(after_att.max[i], 0.5 * kDeg) << i;
+    EXPECT_LT(after_att.max[i], 0.5 * kRadPerDeg) << i;
   }
 }
 
@@ -514,9 +516,9 @@ TEST(HeliEstimator, LongDropoutStaysFiniteAndRecovers) {
 TEST(HeliEstimator, StepGapLongerThanBufferIsFinite) {
   HeliEstimator est(HeliEstimatorParams{});
   const Vec3 p(1, 2, 3), v(0.1, 0, 0), a(0, 0, 0.5), w(0.01, 0.02, 0.03);
-  est.Step(0, a, w, true);
-  est.FuseGnss(0, &p, &v);
-  est.FuseAhrs(0, Vec3::Zero());
+  (void)est.Step(0, a, w, true);
+  (void)est.FuseGnss(0, &p, &v);
+  (void)est.FuseAhrs(0, Vec3::Zero());
   EXPECT_EQ(est.Step(1000, a, w, true), HeliEstimatorStatus::kOk);
   HelicopterEstimate e;
   EXPECT_EQ(est.Estimate(&e), HeliEstimatorStatus::kOk);
@@ -577,17 +579,17 @@ TEST(HeliEstimator, Statuses) {
   const Vec3 w(0.01, -0.02, 0.03);
   EXPECT_EQ(est.Step(11, nan3, w, true), S::kNonFinite);
   EXPECT_EQ(est.Step(12, z, nan3, true), S::kNonFinite);
-  est.Estimate(&e);
+  (void)est.Estimate(&e);
   EXPECT_TRUE(e.p_NH_N.allFinite() && e.euler_rad.allFinite());
   EXPECT_EQ(e.w_NH_H, w);
   EXPECT_EQ(est.Step(13, z, z, false), S::kOk);
-  est.Estimate(&e);
+  (void)est.Estimate(&e);
   EXPECT_EQ(e.w_NH_H, w);
   // Stale: before the filter's tick, and out of the buffer.
   EXPECT_EQ(est.FuseGnss(12, &p, &v), S::kOk);
   EXPECT_EQ(est.FuseGnss(11, &p, nullptr), S::kStale);
   EXPECT_EQ(est.FuseGnss(12, nullptr, &v), S::kOk);  // same tick, the other half of a fix
-  for (long long k = 14; k < 13 + tl::kHeliHistoryTicks; ++k) est.Step(k, z, z, true);
+  for (long long k = 14; k < 13 + tl::kHeliHistoryTicks; ++k) (void)est.Step(k, z, z, true);
   EXPECT_EQ(est.FuseAhrs(12, z), S::kStale);  // 12 left the buffer
   EXPECT_EQ(est.FuseGnss(12, &p, nullptr), S::kStale);
   EXPECT_FALSE(est.healthy());
@@ -605,14 +607,14 @@ TEST(HeliEstimator, Statuses) {
 TEST(HeliEstimator, YawWrapsAcrossPi) {
   HeliEstimator est(HeliEstimatorParams{});
   const Vec3 z = Vec3::Zero();
-  est.Step(0, z, z, true);
-  est.FuseAhrs(0, Vec3(0, 0, kPi - 0.01));
+  (void)est.Step(0, z, z, true);
+  (void)est.FuseAhrs(0, Vec3(0, 0, kPi - 0.01));
   for (long long k = 1; k <= 200; ++k) {
-    est.Step(k, z, z, true);
-    est.FuseAhrs(k, Vec3(0, 0, -kPi + 0.01));  // 0.02 rad further on, across the cut
+    (void)est.Step(k, z, z, true);
+    (void)est.FuseAhrs(k, Vec3(0, 0, -kPi + 0.01));  // 0.02 rad further on, across the cut
   }
   HelicopterEstimate e;
-  est.Estimate(&e);
+  (void)est.Estimate(&e);
   EXPECT_NEAR(e.euler_rad[2], -kPi + 0.01, 1e-9);
 }
 
@@ -620,12 +622,12 @@ TEST(HeliEstimator, YawWrapsAcrossPi) {
 TEST(HeliEstimator, SingularPitchIsGuarded) {
   HeliEstimator est(HeliEstimatorParams{});
   const Vec3 z = Vec3::Zero(), w(0.3, 0.2, -0.4);
-  est.Step(0, z, w, true);
-  est.FuseAhrs(0, Vec3(0.1, kPi / 2, 0.2));
+  (void)est.Step(0, z, w, true);
+  (void)est.FuseAhrs(0, Vec3(0.1, kPi / 2, 0.2));
   EXPECT_EQ(est.Step(1, z, w, true), HeliEstimatorStatus::kSingularPitch);
-  for (long long k = 2; k < 100; ++k) est.Step(k, z, w, true);
+  for (long long k = 2; k < 100; ++k) (void)est.Step(k, z, w, true);
   HelicopterEstimate e;
-  est.Estimate(&e);
+  (void)est.Estimate(&e);
   EXPECT_TRUE(e.euler_rad.allFinite());
   EXPECT_LE(std::abs(e.euler_rad[1]), kPi / 2);
   EXPECT_LE(std::abs(e.euler_rad[0]), kPi);
@@ -639,10 +641,10 @@ TEST(HeliEstimator, StepsAllocateNothing) {
   HelicopterEstimate e;
   const long n = tl::testing::AllocationsDuring([&] {
     for (long long k = 0; k < 1000; ++k) {
-      est.Step(k, v, w, true);
-      if (k % 5 == 0 && k >= 4) est.FuseGnss(k - 4, &p, &v);
-      est.FuseAhrs(k > 0 ? k - 1 : 0, w);
-      est.Estimate(&e);
+      (void)est.Step(k, v, w, true);
+      if (k % 5 == 0 && k >= 4) (void)est.FuseGnss(k - 4, &p, &v);
+      (void)est.FuseAhrs(k > 0 ? k - 1 : 0, w);
+      (void)est.Estimate(&e);
       (void)est.healthy();
     }
   });

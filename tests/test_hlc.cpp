@@ -8,8 +8,10 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "tl/common/rotation.h"
+#include "tl/common/units.h"
 #include "tl/control/controller_types.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
@@ -25,7 +27,7 @@ using tl::StateVec;
 using tl::Vec3;
 namespace idx = tl::idx;
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using tl::kRadPerDeg;
 
 // Default controller with actuator limits wide enough that the LLC never clamps here (the
 // HLC's moment model is the unclamped LLC law).
@@ -73,14 +75,14 @@ tl::PositionReference ReferenceOf(const tl::HlcOutput& o, const tl::DeckState& d
 Vec3 PlantMoment(const tl::ControllerParams& cp, const Scene& s, const tl::HlcOutput& o,
                  bool* saturated, tl::Inputs* inputs = nullptr) {
   tl::LowLevelController llc(cp);
-  EXPECT_TRUE(llc.Update(s.est, ReferenceOf(o, s.deck), o.dped, o.tension_N, s.cable.l_B));
+  EXPECT_TRUE(llc.Update(s.est, ReferenceOf(o, s.deck), o.dped, o.tension_N, s.cable.l_H));
   const tl::LlcOutput& lo = llc.output();
   *saturated = lo.saturated[0] || lo.saturated[1] || lo.saturated[2];
   const tl::Inputs u{lo.abc[0], lo.abc[1], lo.abc[2], o.dped, o.tension_N};
   if (inputs != nullptr) *inputs = u;
   const Mat3 R = tl::RotationFromEuler(s.est.euler_rad);
-  const Vec3 v_B = R.transpose() * s.est.v_NH_N;
-  return tl::BodyWrench(cp.model, R, v_B, s.est.w_NH_H, s.est.r_fb, u, s.cable.l_B).moment_B;
+  const Vec3 v_H = R.transpose() * s.est.v_NH_N;
+  return tl::BodyWrench(cp.model, R, v_H, s.est.w_NH_H, s.est.r_fb, u, s.cable.l_H).moment_H;
 }
 
 void ExpectWithinBounds(const tl::ControllerParams& cp, const tl::HelicopterEstimate& est,
@@ -152,7 +154,7 @@ TEST(Hlc, TransientAwareMeetsRequiredMomentOnPaperDeck) {
   tl::PlantParams pp;
   pp.heli = cp.model;
   for (double t : {0.3, 1.1, 2.7, 4.45}) {
-    const Scene s = MakeScene(cp, t, Vec3(2 * kDeg, -3 * kDeg, 5 * kDeg));
+    const Scene s = MakeScene(cp, t, Vec3(2 * kRadPerDeg, -3 * kRadPerDeg, 5 * kRadPerDeg));
     tl::HigherLevelController hlc(cp);
     hlc.Reset(s.est, s.deck);
     ASSERT_TRUE(hlc.Update(s.est, s.deck, s.meas));
@@ -161,7 +163,7 @@ TEST(Hlc, TransientAwareMeetsRequiredMomentOnPaperDeck) {
     ExpectWithinBounds(cp, s.est, o);
     for (int i = 0; i < 4; ++i) EXPECT_FALSE(o.at_bound[i]) << "t " << t << " unknown " << i;
     const Vec3 tau_req = tl::RequiredMoment(cp.model, cp.hlc, s.est, s.deck);
-    EXPECT_LT((o.tau_req_B - tau_req).norm(), 1e-12);  // same function: rounding of ~50 N m
+    EXPECT_LT((o.tau_req_H - tau_req).norm(), 1e-12);  // same function: rounding of ~50 N m
     EXPECT_GT(tau_req.norm(), 10.0);                   // a real demand, not a trivial zero
     bool sat = true;
     tl::Inputs u;
@@ -192,7 +194,7 @@ TEST(Hlc, UnreachableMomentIsReportedUnmet) {
   cp.hlc.max_setpoint_offset_m = 0.0;
   cp.limits.tension_min_N = 49.0;
   cp.limits.tension_max_N = 51.0;
-  const Scene s = MakeScene(cp, 0.8, Vec3(20 * kDeg, 0.0, 0.0));
+  const Scene s = MakeScene(cp, 0.8, Vec3(20 * kRadPerDeg, 0.0, 0.0));
   tl::HigherLevelController hlc(cp);
   hlc.Reset(s.est, s.deck);
   ASSERT_TRUE(hlc.Update(s.est, s.deck, s.meas));
@@ -230,7 +232,7 @@ TEST(Hlc, UnreachableMomentIsReportedUnmetAcrossCases) {
   for (double t : {0.1, 1.7}) {
     for (double roll : {-30.0, -15.0, 15.0, 30.0}) {
       for (double pitch : {-20.0, -10.0, 10.0, 20.0}) {
-        const Scene s = MakeScene(cp, t, Vec3(roll * kDeg, pitch * kDeg, 3 * kDeg));
+        const Scene s = MakeScene(cp, t, Vec3(roll * kRadPerDeg, pitch * kRadPerDeg, 3 * kRadPerDeg));
         tl::HigherLevelController hlc(cp);
         hlc.Reset(s.est, s.deck);
         ASSERT_TRUE(hlc.Update(s.est, s.deck, s.meas));
@@ -262,14 +264,14 @@ TEST(Hlc, UnreachableMomentWithCableAlongBodyZIsReportedUnmet) {
       for (double pitch = -4.0; pitch <= 4.0; pitch += 2.0) {
         Scene s;
         s.deck = tl::DeckAt(tl::PaperDeckMotion(), t);
-        s.est.euler_rad = s.deck.euler_rad + Vec3(roll, pitch, 3.0) * kDeg;
+        s.est.euler_rad = s.deck.euler_rad + Vec3(roll, pitch, 3.0) * kRadPerDeg;
         s.est.v_NH_N = Vec3(0.2, -0.1, 0.05);
         s.est.w_NH_H = Vec3(0.05, -0.04, 0.02);
         const Mat3 R = tl::RotationFromEuler(s.est.euler_rad);
         s.est.p_NH_N = s.deck.p_NS_N - R * (cp.model.r_HC_H + Vec3(0.0, 0.0, 1.5));
         s.cable = tl::ComputeCable(cp.model, s.est.p_NH_N, R, s.deck.p_NS_N);
         s.meas = tl::TrueCable(s.cable);
-        ASSERT_LT((s.cable.l_B - Vec3::UnitZ()).norm(), 1e-12);  // the geometry intended
+        ASSERT_LT((s.cable.l_H - Vec3::UnitZ()).norm(), 1e-12);  // the geometry intended
         tl::HigherLevelController hlc(cp);
         hlc.Reset(s.est, s.deck);
         ASSERT_TRUE(hlc.Update(s.est, s.deck, s.meas));
@@ -297,7 +299,7 @@ TEST(Hlc, TensionFollowsPreference) {
   for (int k = 0; k < 2; ++k) {
     tl::ControllerParams cp = Params();
     cp.hlc.tension_pref_N = pref[k];
-    const Scene s = MakeScene(cp, 1.1, Vec3(2 * kDeg, -3 * kDeg, 5 * kDeg));
+    const Scene s = MakeScene(cp, 1.1, Vec3(2 * kRadPerDeg, -3 * kRadPerDeg, 5 * kRadPerDeg));
     tl::HigherLevelController hlc(cp);
     hlc.Reset(s.est, s.deck);
     ASSERT_TRUE(hlc.Update(s.est, s.deck, s.meas));
@@ -373,4 +375,53 @@ TEST(Hlc, RejectsInvalidInputsAndParams) {
   bad = cp;
   bad.hlc.max_setpoint_offset_m = -0.1;
   EXPECT_THROW(tl::HigherLevelController{bad}, std::invalid_argument);
+}
+
+// Defect 5 of issue 9: a controller model whose moments overflow (Lb = 1e308: Ixx Lb is
+// inf) makes every residual non-finite. Before the fix the solve reported kUnmet with
+// Update() true and residual inf; now it is kNonFinite, not usable, and the residual is
+// kept so the caller can count it.
+TEST(Hlc, NonFiniteResidualIsNotUsable) {
+  tl::ControllerParams cp = Params();
+  cp.model.Lb = 1e308;
+  const Scene s = MakeScene(cp, 0.5, Vec3(2 * kRadPerDeg, -1 * kRadPerDeg, 0.0));
+  tl::HigherLevelController hlc(cp);
+  hlc.Reset(s.est, s.deck);
+  EXPECT_FALSE(hlc.Update(s.est, s.deck, s.meas));
+  EXPECT_EQ(hlc.output().status, tl::HlcStatus::kNonFinite);
+  EXPECT_FALSE(std::isfinite(hlc.output().residual_Nm));
+  EXPECT_STREQ(tl::ToString(tl::HlcStatus::kNonFinite), "non-finite residual");
+  // The same scene with the default model is usable: the model, not the scene, did it.
+  tl::HigherLevelController good(Params());
+  good.Reset(s.est, s.deck);
+  EXPECT_TRUE(good.Update(s.est, s.deck, s.meas));
+  EXPECT_TRUE(std::isfinite(good.output().residual_Nm));
+}
+
+// The constructor's messages name the offending parameter by its scenario key, so the
+// loader can point at the key the user wrote.
+TEST(Hlc, ConstructorErrorsNameTheParameter) {
+  const auto message = [](const tl::ControllerParams& cp) -> std::string {
+    try {
+      tl::HigherLevelController hlc(cp);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(no throw)";
+  };
+  tl::ControllerParams cp = Params();
+  cp.model.Xa = 0.0;
+  EXPECT_EQ(message(cp), "controller model: Xa: must be finite and non-zero (the force input matrix J is not invertible)");
+  cp = Params();
+  cp.limits.dped_min = 1.0;
+  EXPECT_EQ(message(cp), "controller limits: dped_min: must be <= dped_max");
+  cp = Params();
+  cp.limits.tension_min_N = 400.0;
+  EXPECT_EQ(message(cp), "controller limits: tension_min_N: must be <= tension_max_N");
+  cp = Params();
+  cp.hlc.weight_y_d = -1.0;
+  EXPECT_EQ(message(cp), "controller: weight_y_d: must be >= 0");
+  cp = Params();
+  cp.hlc.xy_hold.kd_per_s = -1.0;
+  EXPECT_EQ(message(cp), "controller xy_hold: kd_per_s: must be >= 0");
 }

@@ -63,9 +63,9 @@ RelativeErrors Fly(const tl::Scenario& s) {
     const tl::Mat3 R = tl::RotationFromEuler(f.euler);
     const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
     tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
-    tl::AnglesFromUnit(cable.l_B, &truth.alpha_rad, &truth.beta_rad);
-    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_B, &truth.alpha_s_rad, &truth.beta_s_rad);
-    tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame);
+    tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
+    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
+    EXPECT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame), tl::SensorStatus::kOk) << k;
     // The commanded acceleration of the interval that ends now: the true one at its start.
     const bool ready = nav.Step(k, frame, a_prev, 0.0);
     a_prev = f.a;

@@ -30,14 +30,20 @@ TEST(NoAllocation, PlantLlcHlcAndRk4) {
     const tl::CableMeasurement meas = tl::TrueCable(cable);
     tl::StateVec xd;
     const tl::Inputs u{0.01, -0.01, -1.0, -0.04, 60.0};
-    EXPECT_EQ(AllocationsDuring([&] { tl::PlantDerivative(s.plant, x, u, deck.p_NS_N, &xd); }), 0) << name;
-    EXPECT_EQ(AllocationsDuring([&] { tl::Rk4Step(s.plant, s.ship, 0.3, s.sim.dt_s, u, &x); }), 0) << name;
+    tl::PlantStatus derivative = tl::PlantStatus::kNonFinite, step = tl::PlantStatus::kNonFinite;
+    EXPECT_EQ(AllocationsDuring([&] { derivative = tl::PlantDerivative(s.plant, x, u, deck.p_NS_N, &xd); }), 0) << name;
+    EXPECT_EQ(AllocationsDuring([&] { step = tl::Rk4Step(s.plant, s.ship, 0.3, s.sim.dt_s, u, &x); }), 0) << name;
+    EXPECT_EQ(derivative, tl::PlantStatus::kOk) << name;
+    EXPECT_EQ(step, tl::PlantStatus::kOk) << name;
     EXPECT_EQ(AllocationsDuring([&] { tl::DeckAt(s.ship, 1.7); }), 0) << name;
-    EXPECT_EQ(AllocationsDuring([&] { hlc.Update(est, deck, meas); }), 0) << name;
+    bool hlc_ok = false, llc_ok = false;
+    EXPECT_EQ(AllocationsDuring([&] { hlc_ok = hlc.Update(est, deck, meas); }), 0) << name;
+    EXPECT_TRUE(hlc_ok) << name;
     const tl::HlcOutput& h = hlc.output();
     tl::PositionReference ref;
     ref.p_N = tl::Vec3(h.x_d_m, h.y_d_m, h.z_d_m);
-    EXPECT_EQ(AllocationsDuring([&] { llc.Update(est, ref, h.dped, h.tension_N, cable.l_B); }), 0) << name;
+    EXPECT_EQ(AllocationsDuring([&] { llc_ok = llc.Update(est, ref, h.dped, h.tension_N, cable.l_H); }), 0) << name;
+    EXPECT_TRUE(llc_ok) << name;
   }
 }
 
@@ -50,20 +56,21 @@ TEST(NoAllocation, SensorSuiteAndNavigator) {
   tl::SensorFrame frame;
   const tl::StateVec x = tl::InitialState(s);
   const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
-  long long allocations = 0;
+  long long allocations = 0, sensor_faults = 0;
   for (long long k = 0; k < 200; ++k) {
     const tl::DeckState deck = tl::DeckAt(s.ship, static_cast<double>(k) * s.sim.dt_s);
     const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
     tl::SensorTruth truth{tl::PosN(x), tl::Vec3::Zero(), tl::Euler(x), tl::Vec3::Zero(), cable.length_m,
                           0.0, 0.0, 0.0, 0.0, 0.0};
-    tl::AnglesFromUnit(cable.l_B, &truth.alpha_rad, &truth.beta_rad);
-    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_B, &truth.alpha_s_rad,
+    tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
+    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad,
                       &truth.beta_s_rad);
     allocations += AllocationsDuring([&] {
-      tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame);
-      nav.Step(k, frame, tl::Vec3::Zero(), 0.0);
+      sensor_faults += tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame) != tl::SensorStatus::kOk;
+      (void)nav.Step(k, frame, tl::Vec3::Zero(), 0.0);  // readiness is checked after the loop
     });
   }
+  EXPECT_EQ(sensor_faults, 0);
   EXPECT_TRUE(nav.output().ready);
   EXPECT_EQ(allocations, 0);
 }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "tl/common/rotation.h"
+#include "tl/common/units.h"
 #include "tl/common/types.h"
 #include "tl/control/controller_types.h"
 #include "tl/control/hlc.h"
@@ -26,10 +27,10 @@ using tl::Vec3;
 namespace idx = tl::idx;
 using tl::Euler;
 using tl::PosN;
-using tl::RateB;
-using tl::VelB;
+using tl::RateH;
+using tl::VelH;
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using tl::kRadPerDeg;
 
 tl::DeckMotionParams StaticDeck() {
   tl::DeckMotionParams d;
@@ -37,9 +38,9 @@ tl::DeckMotionParams StaticDeck() {
   return d;
 }
 
-StateVec MakeState(const Vec3& p, const Vec3& e, const Vec3& v_B, const Vec3& w_B, double r_fb) {
+StateVec MakeState(const Vec3& p, const Vec3& e, const Vec3& v_H, const Vec3& w_H, double r_fb) {
   StateVec x;
-  x << p, e, v_B, w_B, r_fb;
+  x << p, e, v_H, w_H, r_fb;
   return x;
 }
 
@@ -80,13 +81,13 @@ TEST(Plant, FreeRigidBodyConservesEnergyAndMomenta) {
   const tl::Inputs u{};  // zero inputs, zero tension
 
   auto energy = [&](const StateVec& s) {
-    return 0.5 * h.m * VelB(s).squaredNorm() + 0.5 * Vec3(RateB(s)).dot(I * RateB(s));
+    return 0.5 * h.m * VelH(s).squaredNorm() + 0.5 * Vec3(RateH(s)).dot(I * RateH(s));
   };
   auto ang_mom = [&](const StateVec& s) -> Vec3 {
-    return tl::RotationFromEuler(Euler(s)) * (I * RateB(s));
+    return tl::RotationFromEuler(Euler(s)) * (I * RateH(s));
   };
   auto lin_mom = [&](const StateVec& s) -> Vec3 {
-    return h.m * (tl::RotationFromEuler(Euler(s)) * VelB(s));
+    return h.m * (tl::RotationFromEuler(Euler(s)) * VelH(s));
   };
   const double E0 = energy(x);
   const Vec3 H0 = ang_mom(x), P0 = lin_mom(x);
@@ -102,10 +103,10 @@ TEST(Plant, FreeRigidBodyConservesEnergyAndMomenta) {
     dP = std::max(dP, (lin_mom(x) - P0).norm() / P0.norm());
   }
   // The Euler-angle state is valid away from theta = +-90 deg; check the run stayed so.
-  EXPECT_LT(max_theta, 60 * kDeg);
+  EXPECT_LT(max_theta, 60 * kRadPerDeg);
   // The body really tumbled (else conservation is trivial): attitude and body velocity moved.
   EXPECT_GT((Vec3(Euler(x)) - e0).norm(), 1.0);
-  EXPECT_GT((Vec3(VelB(x)) - Vec3(2.0, -1.0, 0.5)).norm(), 0.5);
+  EXPECT_GT((Vec3(VelH(x)) - Vec3(2.0, -1.0, 0.5)).norm(), 0.5);
   // RK4 at |w| dt = 1e-3: truncation per step ~ (|w| dt)^5 / 120 ~ 1e-17, 1e4 steps ~ 1e-13;
   // rounding ~ 1e4 eps ~ 2e-12. 1e-9 relative is the bound, with margin 500.
   EXPECT_LT(dE, 1e-9);
@@ -147,7 +148,7 @@ TEST_P(PlantTrim, LlcAndHlcInputsGiveZeroDerivative) {
   const tl::HlcOutput& ho = hlc.output();
   EXPECT_EQ(ho.status, tl::HlcStatus::kMet);
   // Static deck, level and at rest: the attitude law asks for no moment (exact zeros).
-  EXPECT_EQ(ho.tau_req_B.norm(), 0.0);
+  EXPECT_EQ(ho.tau_req_H.norm(), 0.0);
   EXPECT_LE(ho.residual_Nm, 1e-11);
   // Nothing but the pedal's own preference (weight 1e-6 against the tension's 1) pulls the
   // solution off its preference: the yaw moment trades 0.06 N m per N of tension (through
@@ -162,7 +163,7 @@ TEST_P(PlantTrim, LlcAndHlcInputsGiveZeroDerivative) {
   ref.p_N = p;
   // The HLC's own tension (not F) goes to the LLC and the plant: its dped balances it.
   const double Fh = ho.tension_N;
-  ASSERT_TRUE(llc.Update(est, ref, ho.dped, Fh, cable.l_B));
+  ASSERT_TRUE(llc.Update(est, ref, ho.dped, Fh, cable.l_H));
   const Vec3 abc = llc.output().abc;
   // MODEL.md section 4: dcol = -(g + F/m)/Zcol with the cable straight down; a = b = 0.
   // A few roundings of numbers of order 1: 1e-14.
@@ -217,12 +218,12 @@ TEST(Plant, DerivativeMatchesModelEquations) {
     const Mat3 R = tl::RotationFromEuler(e);
     const Vec3 d = anchor - (pos + R * P.r_HC_H);
     const Vec3 l = R.transpose() * d / d.norm();
-    const Vec3 g_B = R.transpose() * Vec3(0, 0, P.g_mps2);
+    const Vec3 g_H = R.transpose() * Vec3(0, 0, P.g_mps2);
     // E6, per component.
-    const double fx = P.m * (P.Xu * u + P.Xa * a) + F * l[0] + P.m * g_B[0];
-    const double fy = P.m * (P.Yv * v + P.Yped * dped + P.Yb * b) + F * l[1] + P.m * g_B[1];
+    const double fx = P.m * (P.Xu * u + P.Xa * a) + F * l[0] + P.m * g_H[0];
+    const double fy = P.m * (P.Yv * v + P.Yped * dped + P.Yb * b) + F * l[1] + P.m * g_H[1];
     const double fz = P.m * (P.Zw * w + P.Zr * rr + P.Za * a + P.Zb * b + P.Zcol * dcol) + F * l[2] +
-                      P.m * g_B[2];
+                      P.m * g_H[2];
     // E7, per component, with the cable moment r x F l written out.
     const Vec3 r = P.r_HC_H;
     const double Lx = P.Ixx * (P.Lu * u + P.Lv * v + P.Lw * w) + P.Ixx * P.Lb * b +
@@ -246,7 +247,7 @@ TEST(Plant, DerivativeMatchesModelEquations) {
     // Entries up to ~100 (Lb b / Ixx); different summation order: ~1e-13 absolute.
     for (int i = 0; i < 13; ++i) EXPECT_NEAR(xd[i], ref[i], 1e-11) << "k " << k << " component " << i;
     EXPECT_NEAR(out.cable.length_m, d.norm(), 1e-14);  // same norm, a few ulp of ~3 m
-    EXPECT_LT((out.cable.l_B - l).norm(), 1e-15);
+    EXPECT_LT((out.cable.l_H - l).norm(), 1e-15);
     EXPECT_EQ(out.applied_tension_N, F);
   }
 }
@@ -270,7 +271,7 @@ TEST(Plant, EulerRatesMatchFiniteDifferenceOfAttitude) {
     // Truncation h^2/6 |Theta'''| <= 1e-10 * O(100) at |theta| < 0.9 rad, |w| < 3.5;
     // rounding eps/h ~ 2e-11 (times the atan2/asin conditioning, <= 1/cos 0.9 ~ 1.6).
     EXPECT_LT((Vec3(xd.segment<3>(idx::kEuler)) - fd).norm(), 1e-7) << "k " << k;
-    // Position rate is the inertial velocity R v_B: one matrix-vector product.
+    // Position rate is the inertial velocity R v_H: one matrix-vector product.
     EXPECT_LT((Vec3(xd.segment<3>(idx::kPos)) - R0 * Vec3(1, 0, 0)).norm(), 1e-15);
   }
 }
@@ -313,12 +314,12 @@ TEST(Plant, CableGeometryKnownLayouts) {
     const Mat3 R = tl::RotationFromEuler(Vec3(0, 0, 0.5 * kPi));
     const tl::CableGeometry c = tl::ComputeCable(h, Vec3(1, 2, -3), R, Vec3(4, 2, 1.5));
     EXPECT_NEAR(c.length_m, 5.0, 1e-14);  // 3-4-5 with cos(pi/2) ~ 6e-17 rounding
-    EXPECT_LT((c.l_B - Vec3(0.0, -0.6, 0.8)).norm(), 1e-15);
+    EXPECT_LT((c.l_H - Vec3(0.0, -0.6, 0.8)).norm(), 1e-15);
   }
   {
     // Pitched up 30 deg at the origin: the attachment swings to R r_HC = 0.5 (sin30, 0, cos30).
     // Anchor straight below the CoM at depth 2.
-    const double th = 30 * kDeg;
+    const double th = 30 * kRadPerDeg;
     const Mat3 R = tl::RotationFromEuler(Vec3(0, th, 0));
     const Vec3 att(0.5 * std::sin(th), 0.0, 0.5 * std::cos(th));
     const Vec3 d = Vec3(0, 0, 2) - att;
@@ -327,8 +328,8 @@ TEST(Plant, CableGeometryKnownLayouts) {
     // Body direction: rotate the inertial unit back by the pitch (R^T = Ry(-30 deg)).
     const Vec3 n = d / d.norm();
     const Vec3 lb(std::cos(th) * n[0] - std::sin(th) * n[2], 0.0, std::sin(th) * n[0] + std::cos(th) * n[2]);
-    EXPECT_LT((c.l_B - lb).norm(), 1e-15);
-    EXPECT_NEAR(c.l_B.norm(), 1.0, 1e-15);
+    EXPECT_LT((c.l_H - lb).norm(), 1e-15);
+    EXPECT_NEAR(c.l_H.norm(), 1.0, 1e-15);
   }
 }
 
@@ -355,8 +356,8 @@ TEST(Plant, NegativeTensionIsClampedToZero) {
   const Mat3 R = tl::RotationFromEuler(Euler(x));
   const tl::CableGeometry c = tl::ComputeCable(pp.heli, PosN(x), R, anchor);
   u.tension_N = 0.0;
-  const tl::Wrench wr = tl::BodyWrench(pp.heli, R, VelB(x), RateB(x), x[idx::kRfb], u, c.l_B);
-  const Vec3 vdot = wr.force_B / pp.heli.m - Vec3(RateB(x)).cross(Vec3(VelB(x)));
+  const tl::Wrench wr = tl::BodyWrench(pp.heli, R, VelH(x), RateH(x), x[idx::kRfb], u, c.l_H);
+  const Vec3 vdot = wr.force_H / pp.heli.m - Vec3(RateH(x)).cross(Vec3(VelH(x)));
   EXPECT_LT((vdot - Vec3(xd_neg.segment<3>(idx::kVel))).norm(), 1e-14);  // one rounding of ~10
 }
 
@@ -456,7 +457,7 @@ TEST(Deck, PaperMotionClosedFormAndDerivatives) {
     const double s = std::sin(kPi * t), c = std::cos(kPi * t);
     // The paper's section IV motion; sums of one term: a few ulp.
     EXPECT_LT((d.p_NS_N - Vec3(0, 0, 0.2 * s)).norm(), 1e-15);
-    EXPECT_LT((d.euler_rad - Vec3(5 * kDeg * s, 5 * kDeg * s, 0)).norm(), 1e-15);
+    EXPECT_LT((d.euler_rad - Vec3(5 * kRadPerDeg * s, 5 * kRadPerDeg * s, 0)).norm(), 1e-15);
     EXPECT_LT((d.v_NS_N - Vec3(0, 0, 0.2 * kPi * c)).norm(), 1e-14);
     EXPECT_LT((d.a_NS_N - Vec3(0, 0, -0.2 * kPi * kPi * s)).norm(), 1e-14);
   }

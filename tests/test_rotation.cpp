@@ -9,13 +9,14 @@
 #include <random>
 
 #include "tl/common/rotation.h"
+#include "tl/common/units.h"
 
 namespace {
 
 using tl::Mat3;
 using tl::Vec3;
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using tl::kRadPerDeg;
 
 // Max absolute entry of a matrix difference.
 double MaxAbs(const Mat3& m) { return m.cwiseAbs().maxCoeff(); }
@@ -65,7 +66,7 @@ Mat3 QToR(const Quat& q) {
   return R;
 }
 
-// q_dot = 0.5 q (x) [0, w_B] for body-axis rates.
+// q_dot = 0.5 q (x) [0, w_H] for body-axis rates.
 Quat QDot(const Quat& q, const Vec3& w) {
   Quat wq;
   wq << 0.0, w;
@@ -92,7 +93,7 @@ TEST(Rotation, EulerMatchesZyxComposition) {
   EXPECT_LT((R * Vec3::UnitX() - Vec3::UnitY()).norm(), 1e-15);  // cos(pi/2) rounding, 6e-17
   EXPECT_LT((R * Vec3::UnitY() + Vec3::UnitX()).norm(), 1e-15);
   // Pitch up +30 deg: the body x axis points up, i.e. toward -z in NED.
-  const Vec3 nose = tl::RotationFromEuler(Vec3(0.0, 30 * kDeg, 0.0)) * Vec3::UnitX();
+  const Vec3 nose = tl::RotationFromEuler(Vec3(0.0, 30 * kRadPerDeg, 0.0)) * Vec3::UnitX();
   EXPECT_NEAR(nose[2], -0.5, 1e-15);  // sin(30 deg) in double: 1 ulp
 }
 
@@ -100,7 +101,7 @@ TEST(Rotation, EulerRateMatrixInverseIsInverse) {
   std::mt19937 rng(2);
   for (int k = 0; k < 500; ++k) {
     // |theta| <= 80 deg: |Pi| <= 1/cos(80 deg) ~ 5.8, so products stay within ~10 ulp.
-    const Vec3 e = RandomEuler(rng, 80 * kDeg);
+    const Vec3 e = RandomEuler(rng, 80 * kRadPerDeg);
     const Mat3 P = tl::EulerRateMatrix(e), Pi = tl::EulerRateMatrixInverse(e);
     EXPECT_LT(MaxAbs(Pi * P - Mat3::Identity()), 1e-13) << e.transpose();
     EXPECT_LT(MaxAbs(P * Pi - Mat3::Identity()), 1e-13) << e.transpose();
@@ -114,7 +115,7 @@ TEST(Rotation, EulerRateMatrixGivesBodyRateKinematics) {
   std::uniform_real_distribution<double> wr(-2.0, 2.0);
   const double h = 1e-5;
   for (int k = 0; k < 100; ++k) {
-    const Vec3 e = RandomEuler(rng, 70 * kDeg);
+    const Vec3 e = RandomEuler(rng, 70 * kRadPerDeg);
     const Vec3 w(wr(rng), wr(rng), wr(rng));
     const Vec3 ed = tl::EulerRateMatrix(e) * w;
     const Mat3 dR = (tl::RotationFromEuler(e + h * ed) - tl::RotationFromEuler(e - h * ed)) / (2 * h);
@@ -167,7 +168,7 @@ TEST(Rotation, EulerKinematicsAgreeWithQuaternionIntegration) {
     max_err = std::max(max_err, MaxAbs(tl::RotationFromEuler(e) - QToR(q.normalized())));
   }
   // The Euler integration is only valid away from theta = +-90 deg: check it stayed so.
-  EXPECT_LT(max_theta, 60 * kDeg);
+  EXPECT_LT(max_theta, 60 * kRadPerDeg);
   // The trajectory must actually rotate a lot, else the comparison is weak.
   EXPECT_GT(MaxAbs(tl::RotationFromEuler(e) - tl::RotationFromEuler(e0)), 0.5);
   // Both are RK4 at dt = 1e-3 with |w| <= 0.6 rad/s: global truncation ~ T dt^4 |w|^5 ~ 1e-12,

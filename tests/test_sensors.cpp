@@ -29,6 +29,9 @@ using V1 = Eigen::Matrix<double, 1, 1>;
 using V2 = Eigen::Matrix<double, 2, 1>;
 using V3 = Eigen::Matrix<double, 3, 1>;
 
+// Every Step below is fed a finite truth on increasing ticks: each must say kOk.
+void ExpectOk(SensorStatus s) { EXPECT_EQ(s, SensorStatus::kOk) << tl::ToString(s); }
+
 V3 Truth3(long long t) { return V3(std::sin(0.01 * t), 2.0 + std::cos(0.013 * t), 0.001 * t); }
 V1 Truth1(long long t) { return V1(10.0 + 0.37 * std::sin(0.02 * t)); }
 
@@ -125,7 +128,7 @@ TEST(SensorChannel, BiasRandomWalkVarianceGrowsLinearly) {
   for (int c = 0; c < kM; ++c) {
     s.Seed(11, 1000 + c);
     for (long long t = 0; t < 2LL * kK; ++t) {
-      tl::Step(p, &s, t, V1(0.0), &out);
+      ExpectOk(tl::Step(p, &s, t, V1(0.0), &out));
       if (out.fresh) {
         const int k = static_cast<int>(t / 2);
         const double b = out.value[0] - 0.25;
@@ -157,14 +160,14 @@ TEST(SensorChannel, QuantizationIsExact) {
   const double xs[] = {0.014, 0.016, -0.016, 0.0, 1.23456, -7.005001, 3.0};
   long long t = 0;
   for (double x : xs) {
-    tl::Step(p, &s, t++, V2(x, x), &out);
+    ExpectOk(tl::Step(p, &s, t++, V2(x, x), &out));
     EXPECT_EQ(out.value[0], std::round(x / 0.01) * 0.01) << x;
     EXPECT_LE(std::abs(out.value[0] - x), 0.005 + 1e-15) << x;
     EXPECT_EQ(out.value[1], x);  // quantum 0: untouched
   }
-  tl::Step(p, &s, t++, V2(0.014, 0), &out);
+  ExpectOk(tl::Step(p, &s, t++, V2(0.014, 0), &out));
   EXPECT_EQ(out.value[0], 0.01);
-  tl::Step(p, &s, t++, V2(-0.016, 0), &out);
+  ExpectOk(tl::Step(p, &s, t++, V2(-0.016, 0), &out));
   EXPECT_EQ(out.value[0], -0.02);
 }
 
@@ -177,7 +180,7 @@ TEST(SensorChannel, LatencyIsExactlyLatencyTicks) {
     SensorChannelState<1> s;
     SensorOutput<1> out;
     for (long long t = 0; t < 300; ++t) {
-      tl::Step(p, &s, t, Truth1(t), &out);
+      ExpectOk(tl::Step(p, &s, t, Truth1(t), &out));
       const bool expect_fresh = t >= 7 && (t - 7) % every == 0;
       ASSERT_EQ(out.fresh, expect_fresh) << t;
       ASSERT_EQ(out.valid, t >= 7) << t;
@@ -208,7 +211,7 @@ TEST(SensorChannel, SampleRateIsExactlyEveryTicks) {
   SensorOutput<1> out;
   int fresh = 0;
   for (long long t = 0; t < 1000; ++t) {
-    tl::Step(p, &s, t, Truth1(t), &out);
+    ExpectOk(tl::Step(p, &s, t, Truth1(t), &out));
     ASSERT_EQ(out.fresh, t % 4 == 0) << t;
     ASSERT_TRUE(out.valid);
     ASSERT_EQ(out.measured_tick, t - t % 4);       // held between samples
@@ -228,7 +231,7 @@ TEST(SensorChannel, ScriptedWindowsDropExactlyThoseSamples) {
   SensorChannelState<1> s;
   SensorOutput<1> out;
   for (long long t = 0; t < 100; ++t) {
-    tl::Step(p, &s, t, Truth1(t), &out);
+    ExpectOk(tl::Step(p, &s, t, Truth1(t), &out));
     const long long m = t - 3;  // measurement tick of the sample released now
     const bool dropped = (m >= 10 && m < 15) || m == 40;
     if (t < 3) {
@@ -260,8 +263,8 @@ TEST(SensorChannel, RandomDropoutRateAndNoiseUnshifted) {
   SensorOutput<2> o0, o1;
   int dropped = 0, dropped_outside = 0;
   for (long long t = 0; t < kN; ++t) {
-    tl::Step(p0, &s0, t, V2(1.0, 2.0), &o0);
-    tl::Step(p1, &s1, t, V2(1.0, 2.0), &o1);
+    ExpectOk(tl::Step(p0, &s0, t, V2(1.0, 2.0), &o0));
+    ExpectOk(tl::Step(p1, &s1, t, V2(1.0, 2.0), &o1));
     ASSERT_TRUE(o0.fresh);
     if (o1.fresh) {
       ASSERT_EQ(std::memcmp(o0.value.data(), o1.value.data(), sizeof(double) * 2), 0) << t;
@@ -285,7 +288,7 @@ std::vector<double> Record(const SensorChannelParams<N>& p, std::uint64_t seed, 
   SensorOutput<N> out;
   std::vector<double> v;
   for (long long t = 0; t < ticks; ++t) {
-    tl::Step(p, &s, t, Truth3(t).template head<N>(), &out);
+    ExpectOk(tl::Step(p, &s, t, Truth3(t).template head<N>(), &out));
     for (int k = 0; k < N; ++k) v.push_back(out.value[k]);
     v.push_back(out.valid + 2.0 * out.fresh + 4.0 * out.measured_tick);
   }
@@ -316,13 +319,13 @@ TEST(SensorChannel, SameSeedReplaysBitwiseDifferentIdsDiffer) {
   SensorChannelState<3> s;
   s.Seed(123, 4);
   SensorOutput<3> out;
-  for (long long t = 0; t < 777; ++t) tl::Step(p, &s, t, Truth3(t), &out);
+  for (long long t = 0; t < 777; ++t) ExpectOk(tl::Step(p, &s, t, Truth3(t), &out));
   s.Seed(123, 4);
-  tl::Step(p, &s, 0, Truth3(0), &out);
+  ExpectOk(tl::Step(p, &s, 0, Truth3(0), &out));
   SensorChannelState<3> fresh_state;
   fresh_state.Seed(123, 4);
   SensorOutput<3> out2;
-  tl::Step(p, &fresh_state, 0, Truth3(0), &out2);
+  ExpectOk(tl::Step(p, &fresh_state, 0, Truth3(0), &out2));
   EXPECT_EQ(s.rng, fresh_state.rng);
 }
 
@@ -343,9 +346,9 @@ TEST(SensorChannel, StepAllocatesNothing) {
   SensorOutput<2> o2;
   const long before = g_allocations.load();
   for (long long t = 0; t < 2000; ++t) {
-    tl::Step(p3, &s3, t, Truth3(t), &o3);
-    tl::Step(p1, &s1, t, Truth1(t), &o1);
-    tl::Step(p2, &s2, t, V2(1.0, 2.0), &o2);
+    ExpectOk(tl::Step(p3, &s3, t, Truth3(t), &o3));
+    ExpectOk(tl::Step(p1, &s1, t, Truth1(t), &o1));
+    ExpectOk(tl::Step(p2, &s2, t, V2(1.0, 2.0), &o2));
   }
   s3.Seed(1, 2);
   EXPECT_EQ(g_allocations.load() - before, 0);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tl/common/rotation.h"
+#include "tl/common/units.h"
 #include "tl/config/scenario.h"
 #include "tl/estimation/tether_geometry.h"
 #include "tl/plant/plant.h"
@@ -21,7 +22,7 @@
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using tl::kRadPerDeg;
 using tl::DeckTiltStatus;
 using tl::Mat3;
 using tl::Vec3;
@@ -62,9 +63,9 @@ TEST(TetherGeometry, ExactMeasurementsRecoverTheDeckAlongThePaperRun) {
     const Mat3 R_NH = tl::RotationFromEuler(Vec3(tl::Euler(row.x)));
     const tl::CableGeometry cab = tl::ComputeCable(heli, p, R_NH, row.deck.p_NS_N);
     double alpha = 0.0, beta = 0.0, alpha_s = 0.0, beta_s = 0.0;
-    tl::AnglesFromUnit(cab.l_B, &alpha, &beta);
+    tl::AnglesFromUnit(cab.l_H, &alpha, &beta);
     const Mat3 R_NS = tl::RotationFromEuler(row.deck.euler_rad);
-    tl::AnglesFromUnit(R_NS.transpose() * R_NH * cab.l_B, &alpha_s, &beta_s);
+    tl::AnglesFromUnit(R_NS.transpose() * R_NH * cab.l_H, &alpha_s, &beta_s);
 
     const Vec3 p_S = tl::DeckPositionFromTether(p, R_NH, heli.r_HC_H, cab.length_m, alpha, beta);
     worst_pos = std::max(worst_pos, (p_S - row.deck.p_NS_N).cwiseAbs().maxCoeff());
@@ -81,7 +82,7 @@ TEST(TetherGeometry, ExactMeasurementsRecoverTheDeckAlongThePaperRun) {
     pitch_prev = r.pitch_rad;
   }
   EXPECT_EQ(not_ok, 0);
-  EXPECT_GT(max_tilt, 1.0 * kDeg);  // the deck does roll/pitch, so the check has content
+  EXPECT_GT(max_tilt, 1.0 * kRadPerDeg);  // the deck does roll/pitch, so the check has content
   // The bounds; the arithmetic is a handful of products of O(10 m) terms, so the
   // position error is ~1e-15 m and the angle errors ~1e-16 rad / conditioning.
   EXPECT_LE(worst_pos, 1e-9);
@@ -89,7 +90,7 @@ TEST(TetherGeometry, ExactMeasurementsRecoverTheDeckAlongThePaperRun) {
   EXPECT_LE(worst_pitch, 1e-9);
   std::printf("paper run, %zu samples: worst |p_S err| %.3g m, roll %.3g rad, pitch %.3g rad, "
               "min conditioning %.4f, max deck tilt %.2f deg\n",
-              sink.rows.size(), worst_pos, worst_roll, worst_pitch, worst_cond, max_tilt / kDeg);
+              sink.rows.size(), worst_pos, worst_roll, worst_pitch, worst_cond, max_tilt / kRadPerDeg);
   testing::Test::RecordProperty("worst_pos_err_m", std::to_string(worst_pos));
   testing::Test::RecordProperty("worst_roll_err_rad", std::to_string(worst_roll));
   testing::Test::RecordProperty("worst_pitch_err_rad", std::to_string(worst_pitch));
@@ -105,11 +106,11 @@ struct Pose {
 Pose RandomPose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Pose q;
-  q.R_NH = tl::RotationFromEuler(Vec3(30 * kDeg * u(rng), 30 * kDeg * u(rng), kPi * u(rng)));
-  q.deck_euler = Vec3(20 * kDeg * u(rng), 20 * kDeg * u(rng), kPi * u(rng));
+  q.R_NH = tl::RotationFromEuler(Vec3(30 * kRadPerDeg * u(rng), 30 * kRadPerDeg * u(rng), kPi * u(rng)));
+  q.deck_euler = Vec3(20 * kRadPerDeg * u(rng), 20 * kRadPerDeg * u(rng), kPi * u(rng));
   q.R_NS = tl::RotationFromEuler(q.deck_euler);
   // Cable direction within 60 deg of straight down (+z in NED), uniform azimuth.
-  const double tilt = 60 * kDeg * (0.5 * (u(rng) + 1.0)), az = kPi * u(rng);
+  const double tilt = 60 * kRadPerDeg * (0.5 * (u(rng) + 1.0)), az = kPi * u(rng);
   const Vec3 d_N(std::sin(tilt) * std::cos(az), std::sin(tilt) * std::sin(az), std::cos(tilt));
   tl::AnglesFromUnit(q.R_NH.transpose() * d_N, &q.alpha, &q.beta);
   tl::DeckEndAngles(q.R_NS, d_N, &q.alpha_s, &q.beta_s);
@@ -175,7 +176,7 @@ TEST(TetherGeometry, RandomPosesRecoverRollPitchAndTheOtherRootNeedsTheRightPrev
 // A concrete wrong-root case: with a bad prev the solver returns the other deck attitude.
 TEST(TetherGeometry, BadPreviousPitchSelectsTheOtherRoot) {
   // Level helicopter, cable straight down, deck yaw 0, deck roll 5 deg, pitch 15 deg.
-  const Vec3 deck(5 * kDeg, 15 * kDeg, 0.0);
+  const Vec3 deck(5 * kRadPerDeg, 15 * kRadPerDeg, 0.0);
   const Vec3 d_N(0, 0, 1);
   double a = 0, b = 0, as = 0, bs = 0;
   tl::AnglesFromUnit(d_N, &a, &b);
@@ -254,7 +255,7 @@ TEST(TetherGeometry, DegenerateAndInconsistentAreReported) {
   EXPECT_NEAR(below.conditioning, 5e-7, 5e-10);
 
   // Inconsistent: n mostly along the pitch axis (rho = cos 80 deg) but s along deck x.
-  const tl::DeckTiltResult inc = tl::DeckTiltFromTether(I, 0, 80 * kDeg, 0, 0, 0, rp, pp);
+  const tl::DeckTiltResult inc = tl::DeckTiltFromTether(I, 0, 80 * kRadPerDeg, 0, 0, 0, rp, pp);
   ExpectPrevious(inc, DeckTiltStatus::kInconsistent, rp, pp);
   EXPECT_EQ(inc.conditioning, 0.0);
   // Also the wrong ship heading: the deck reports "straight ahead", the helicopter sees

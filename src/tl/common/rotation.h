@@ -10,7 +10,7 @@ namespace tl {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-// R_NB = Rz(psi) Ry(theta) Rx(phi): maps vectors expressed in body B to frame N.
+// R_NH = Rz(psi) Ry(theta) Rx(phi): maps vectors expressed in body H to frame N.
 Mat3 RotationFromEuler(const Vec3& euler_rad);
 
 // Sines and cosines of the three Euler angles, evaluated once for several matrices.
@@ -23,11 +23,11 @@ Mat3 EulerRateMatrix(const EulerTrig& t);
 Mat3 EulerRateMatrixInverse(const EulerTrig& t);
 Mat3 EulerRateMatrixDot(const EulerTrig& t, const Vec3& euler_rate_radps);
 
-// Pi(Theta): Euler-angle rates from body rates, Theta_dot = Pi * w_NB_B (E3).
+// Pi(Theta): Euler-angle rates from body rates, Theta_dot = Pi * w_NH_H (E3).
 // Singular at theta = +-pi/2; callers check |theta| before use.
 Mat3 EulerRateMatrix(const Vec3& euler_rad);
 
-// Inverse of Pi: body rates from Euler rates, w_NB_B = Pi^-1 * Theta_dot.
+// Inverse of Pi: body rates from Euler rates, w_NH_H = Pi^-1 * Theta_dot.
 Mat3 EulerRateMatrixInverse(const Vec3& euler_rad);
 
 // Time derivative of Pi along the Euler-angle rate Theta_dot.

@@ -17,11 +17,12 @@ namespace idx {
 inline constexpr int kPos = 0, kEuler = 3, kVel = 6, kRate = 9, kRfb = 12;
 }
 
-// Views of the state blocks, so call sites name what they take.
+// Views of the state blocks, so call sites name what they take: PosN = p_NH_N,
+// VelH = v_NH_H, RateH = w_NH_H.
 inline auto PosN(const StateVec& s) { return s.segment<3>(idx::kPos); }
 inline auto Euler(const StateVec& s) { return s.segment<3>(idx::kEuler); }
-inline auto VelB(const StateVec& s) { return s.segment<3>(idx::kVel); }
-inline auto RateB(const StateVec& s) { return s.segment<3>(idx::kRate); }
+inline auto VelH(const StateVec& s) { return s.segment<3>(idx::kVel); }
+inline auto RateH(const StateVec& s) { return s.segment<3>(idx::kRate); }
 
 // The plant's five inputs (MODEL.md section 2): flapping a, b (rad), main and tail
 // collective dcol, dped (Table I units), cable tension command (N, >= 0 physically).

@@ -14,7 +14,7 @@
 
 namespace tl {
 
-struct BoxLsqResult {
+struct [[nodiscard]] BoxLsqResult {
   int iterations = 0;
   bool converged = false;  // false: iteration cap reached (x is feasible regardless)
 };

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "tl/control/bounded_lsq.h"
 #include "tl/control/llc.h"
@@ -29,9 +30,9 @@ struct MomentContext {
   const LlcParams* llc;
   HlcFormulation formulation;
   Mat3 R_NH;
-  Vec3 v_B, w_B;
+  Vec3 v_H, w_H;
   double r_fb;
-  Vec3 l_B;            // measured cable direction (transient-aware)
+  Vec3 l_H;            // measured cable direction (transient-aware)
   Vec3 p_NS_N;         // deck anchor (paper: cable direction at the set-point)
   HelicopterEstimate est;  // for the LLC law (transient-aware)
   PositionReference ref;   // z reference; x, y replaced by the unknowns
@@ -41,22 +42,22 @@ struct MomentContext {
 Vec3 ModelMoment(const MomentContext& c, const Vec4& u) {
   const HelicopterParams& m = *c.model;
   const double F = u[2], dped = u[3];
-  Vec3 l_B = c.l_B;
-  Vec3 v_N;
+  Vec3 l_H = c.l_H;
+  Vec3 a_cmd_N;  // the LLC's commanded acceleration (m/s^2)
   if (c.formulation == HlcFormulation::kTransientAware) {
     PositionReference ref = c.ref;
     ref.p_N.head<2>() = u.head<2>();
-    v_N = LlcAcceleration(*c.llc, c.est, ref);
+    a_cmd_N = LlcAcceleration(*c.llc, c.est, ref);
   } else {
     // E18: at the set-point, settled: cable direction from (x_d, y_d, z_d), v1 = v2 = 0.
     const Vec3 p_d(u[0], u[1], c.ref.p_N[2]);
     const Vec3 d_N = c.p_NS_N - (p_d + c.R_NH * m.r_HC_H);
-    l_B = c.R_NH.transpose() * d_N.normalized();
-    v_N = Vec3(0.0, 0.0, c.ref.a_N[2]);
+    l_H = c.R_NH.transpose() * d_N.normalized();
+    a_cmd_N = Vec3(0.0, 0.0, c.ref.a_N[2]);
   }
-  const Vec3 abc = LlcInversion(m, c.R_NH, c.v_B, c.w_B, dped, F, l_B, v_N);
-  return AeroMoment(m, c.v_B, c.w_B, c.r_fb) + MomentInputMatrix(m) * abc +
-         Vec3(0.0, 0.0, m.Izz * m.Nped * dped) + m.r_HC_H.cross(F * l_B);
+  const Vec3 abc = LlcInversion(m, c.R_NH, c.v_H, c.w_H, dped, F, l_H, a_cmd_N);
+  return AeroMoment(m, c.v_H, c.w_H, c.r_fb) + MomentInputMatrix(m) * abc +
+         Vec3(0.0, 0.0, m.Izz * m.Nped * dped) + m.r_HC_H.cross(F * l_H);
 }
 
 }  // namespace
@@ -67,6 +68,7 @@ const char* ToString(HlcStatus s) {
     case HlcStatus::kUnmet: return "unmet";
     case HlcStatus::kNotConverged: return "not converged";
     case HlcStatus::kInvalidInput: return "invalid input";
+    case HlcStatus::kNonFinite: return "non-finite residual";
   }
   return "unknown";
 }
@@ -106,16 +108,23 @@ Vec3 RequiredMoment(const HelicopterParams& m, const HlcParams& hlc,
 HigherLevelController::HigherLevelController(const ControllerParams& params) : params_(params) {
   const InputLimits& L = params.limits;
   const HlcParams& h = params.hlc;
-  if (!(L.tension_min_N >= 0.0 && L.tension_min_N <= L.tension_max_N)) {
-    throw std::invalid_argument("HLC: need 0 <= tension_min_N <= tension_max_N");
-  }
-  if (!(L.dped_min <= L.dped_max)) throw std::invalid_argument("HLC: need dped_min <= dped_max");
-  if (!(h.max_setpoint_offset_m >= 0.0)) throw std::invalid_argument("HLC: max_setpoint_offset_m must be >= 0");
-  if (!(h.weight_x_d >= 0.0 && h.weight_y_d >= 0.0 && h.weight_tension >= 0.0)) throw std::invalid_argument("HLC: weights must be >= 0");
-  if (h.max_iterations < 1) throw std::invalid_argument("HLC: max_iterations must be >= 1");
-  if (!(h.xy_hold.max_offset_rad >= 0.0 && h.xy_hold.kp_per_s2 >= 0.0 && h.xy_hold.kd_per_s >= 0.0)) {
-    throw std::invalid_argument("HLC: xy_hold limits and gains must be >= 0");
-  }
+  // Every message names the parameter by its scenario key ("section: key: what").
+  const auto bad = [](const std::string& where, const std::string& what) {
+    throw std::invalid_argument("controller" + where + ": " + what);
+  };
+  // The moment model inverts the LLC law through the controller's model.
+  ValidateInvertibleForceModel(params.model);
+  if (!(L.tension_min_N >= 0.0)) bad(" limits", "tension_min_N: must be >= 0");
+  if (!(L.tension_min_N <= L.tension_max_N)) bad(" limits", "tension_min_N: must be <= tension_max_N");
+  if (!(L.dped_min <= L.dped_max)) bad(" limits", "dped_min: must be <= dped_max");
+  if (!(h.max_setpoint_offset_m >= 0.0)) bad("", "max_setpoint_offset_m: must be >= 0");
+  if (!(h.weight_x_d >= 0.0)) bad("", "weight_x_d: must be >= 0");
+  if (!(h.weight_y_d >= 0.0)) bad("", "weight_y_d: must be >= 0");
+  if (!(h.weight_tension >= 0.0)) bad("", "weight_tension: must be >= 0");
+  if (h.max_iterations < 1) bad("", "max_iterations: must be >= 1");
+  if (!(h.xy_hold.max_offset_rad >= 0.0)) bad(" xy_hold", "max_offset_deg: must be >= 0");
+  if (!(h.xy_hold.kp_per_s2 >= 0.0)) bad(" xy_hold", "kp_per_s2: must be >= 0");
+  if (!(h.xy_hold.kd_per_s >= 0.0)) bad(" xy_hold", "kd_per_s: must be >= 0");
 }
 
 void HigherLevelController::Reset(const HelicopterEstimate& est, const DeckState& deck) {
@@ -141,15 +150,15 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   c.llc = &params_.llc;
   c.formulation = h.formulation;
   c.R_NH = RotationFromEuler(est.euler_rad);
-  c.w_B = est.w_NH_H;
+  c.w_H = est.w_NH_H;
   c.r_fb = est.r_fb;
-  c.l_B = UnitFromAngles(cable.alpha_rad, cable.beta_rad);
+  c.l_H = UnitFromAngles(cable.alpha_rad, cable.beta_rad);
   c.p_NS_N = deck.p_NS_N;
   c.est = est;
   c.ref.p_N = Vec3(est.p_NH_N[0], est.p_NH_N[1], deck.p_NS_N[2] - params_.h_d_m);
   c.ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2]);
   c.ref.a_N = Vec3(0.0, 0.0, deck.a_NS_N[2]);
-  c.v_B = h.formulation == HlcFormulation::kPaper
+  c.v_H = h.formulation == HlcFormulation::kPaper
               ? Vec3(c.R_NH.transpose() * Vec3(0.0, 0.0, deck.v_NS_N[2]))  // E18: settled
               : Vec3(c.R_NH.transpose() * est.v_NH_N);
   const Vec3 offset = XyHoldOffset(h.xy_hold, m.g_mps2, est, deck);
@@ -197,7 +206,9 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
     const Vec4 ylo = (lo - u).cwiseQuotient(kUnknownScale);
     const Vec4 yhi = (hi - u).cwiseQuotient(kUnknownScale);
     Vec4 dy = Vec4::Zero();
-    SolvePenalizedBoxLsq<3, 4>(Jm, target, wsqrt, pref_dy, kMomentWeight, ylo, yhi, &dy);
+    // An active set that hits its iteration cap still returns a feasible step; the merit
+    // test below judges it like any other, so its result is not needed here.
+    (void)SolvePenalizedBoxLsq<3, 4>(Jm, target, wsqrt, pref_dy, kMomentWeight, ylo, yhi, &dy);
     // Backtracking on the penalised objective: the full step is exact for the affine
     // model; on the paper's nonlinear model it can overshoot, and a worse point is never
     // taken. (The box is convex, so every shortened step stays within it.)
@@ -244,9 +255,15 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   const bool met = best_res_Nm <= h.residual_tol_Nm;
   out_.status = met ? HlcStatus::kMet : it <= h.max_iterations ? HlcStatus::kUnmet : HlcStatus::kNotConverged;
 
-  // Publish the solution; it is the next warm start.
+  // Publish the solution; it is the next warm start. A non-finite point or residual is not
+  // usable: nothing is published but the status and the residual, the warm start is kept.
   if (!u.allFinite()) {
     out_.status = HlcStatus::kInvalidInput;
+    return false;
+  }
+  if (!std::isfinite(best_res_Nm)) {
+    out_.status = HlcStatus::kNonFinite;
+    out_.residual_Nm = best_res_Nm;
     return false;
   }
   warm_ = u;
@@ -255,7 +272,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   out_.z_d_m = c.ref.p_N[2];
   out_.tension_N = u[2];
   out_.dped = u[3];
-  out_.tau_req_B = tau_req;
+  out_.tau_req_H = tau_req;
   out_.att_offset_rad = offset;
   out_.residual_Nm = kMomentScale_Nm * r.norm();
   out_.iterations = std::min(it, h.max_iterations);

@@ -15,23 +15,26 @@
 // residual_tol_Nm, about 3e-8 N m in the paper case) and a soft preference that picks one
 // point of the redundant solution set: set-points at the deck anchor, tension at
 // tension_pref_N. It ends kMet within residual_tol_Nm, kUnmet when the residual stops
-// shrinking above it (an unreachable moment), kNotConverged at max_iterations. Warm-started.
+// shrinking above it (an unreachable moment), kNotConverged at max_iterations, kNonFinite
+// when the residual at the best point is not finite (the model's or the required moment
+// overflows or is NaN: nothing can be met, and the output is not usable). Warm-started.
 #pragma once
 
 #include "tl/control/controller_types.h"
 
 namespace tl {
 
-enum class HlcStatus { kMet, kUnmet, kNotConverged, kInvalidInput };
+// How one solve ended (see above). kInvalidInput and kNonFinite come with Update() false.
+enum class [[nodiscard]] HlcStatus { kMet, kUnmet, kNotConverged, kInvalidInput, kNonFinite };
 const char* ToString(HlcStatus s);
 
 struct HlcOutput {
   double x_d_m = 0.0, y_d_m = 0.0, z_d_m = 0.0;
   double tension_N = 0.0;
   double dped = 0.0;
-  Vec3 tau_req_B = Vec3::Zero();  // required moment (N m)
+  Vec3 tau_req_H = Vec3::Zero();  // required moment (N m)
   Vec3 att_offset_rad = Vec3::Zero();  // x/y hold's offset of the attitude reference from the deck
-  double residual_Nm = 0.0;       // |moment model - required| at the solution
+  double residual_Nm = 0.0;       // |moment model - required| at the solution (N m; non-finite with kNonFinite)
   int iterations = 0;
   HlcStatus status = HlcStatus::kInvalidInput;
   bool at_bound[4] = {false, false, false, false};  // x_d, y_d, F, dped at a limit
@@ -39,12 +42,16 @@ struct HlcOutput {
 
 class HigherLevelController {
  public:
-  // Throws std::invalid_argument on inconsistent limits or weights.
+  // Throws std::invalid_argument on a non-invertible model (ValidateInvertibleForceModel),
+  // inconsistent limits or negative weights, naming the parameter by its scenario key
+  // (e.g. "controller limits: dped_min: must be <= dped_max").
   explicit HigherLevelController(const ControllerParams& params);
   // Resets the warm start to the hover solution over the deck anchor.
   void Reset(const HelicopterEstimate& est, const DeckState& deck);
-  // One solve. Returns whether the output is usable (finite, inputs valid).
-  bool Update(const HelicopterEstimate& est, const DeckState& deck, const CableMeasurement& cable);
+  // One solve. Returns whether the output is usable: false with status kInvalidInput
+  // (non-finite or singular inputs) or kNonFinite (non-finite residual; residual_Nm holds it).
+  [[nodiscard]] bool Update(const HelicopterEstimate& est, const DeckState& deck,
+                            const CableMeasurement& cable);
   const HlcOutput& output() const { return out_; }
 
  private:

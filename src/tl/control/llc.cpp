@@ -3,15 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <initializer_list>
+#include <string>
+#include <utility>
 
 namespace tl {
 
-Vec3 LlcInversion(const HelicopterParams& m, const Mat3& R_NH, const Vec3& v_B,
-                  const Vec3& w_B, double dped, double tension_N, const Vec3& l_B,
-                  const Vec3& v_N) {
-  // E16 per unit mass: J [a b dcol] = R^T v - f_u - f_cable/m - R^T g.
-  const Vec3 rhs = R_NH.transpose() * (v_N - Vec3(0.0, 0.0, m.g_mps2)) -
-                   AeroForcePerMass(m, v_B, w_B, dped) - (tension_N / m.m) * l_B;
+Vec3 LlcInversion(const HelicopterParams& m, const Mat3& R_NH, const Vec3& v_H,
+                  const Vec3& w_H, double dped, double tension_N, const Vec3& l_H,
+                  const Vec3& a_cmd_N) {
+  // E16 per unit mass: J [a b dcol] = R^T a_cmd - f_u - f_cable/m - R^T g.
+  const Vec3 rhs = R_NH.transpose() * (a_cmd_N - Vec3(0.0, 0.0, m.g_mps2)) -
+                   AeroForcePerMass(m, v_H, w_H, dped) - (tension_N / m.m) * l_H;
   // J is lower triangular: forward substitution.
   Vec3 abc;
   abc[0] = rhs[0] / m.Xa;
@@ -26,24 +29,47 @@ Vec3 LlcAcceleration(const LlcParams& g, const HelicopterEstimate& est,
          g.kp_per_s2.cwiseProduct(est.p_NH_N - ref.p_N);
 }
 
-LowLevelController::LowLevelController(const ControllerParams& params) : params_(params) {
-  const HelicopterParams& m = params.model;
-  if (m.Xa == 0.0 || m.Yb == 0.0 || m.Zcol == 0.0 || m.m <= 0.0) {
-    throw std::invalid_argument("LLC: force model not invertible (Xa, Yb, Zcol must be non-zero, m > 0)");
+void ValidateInvertibleForceModel(const HelicopterParams& m) {
+  // Each offender by name, so the message maps to the keys the user set.
+  const auto list = [](std::initializer_list<std::pair<const char*, bool>> bad) {
+    std::string names;
+    for (const auto& [name, is_bad] : bad) {
+      if (is_bad) names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    return names;
+  };
+  const auto unusable = [](double v) { return !std::isfinite(v) || v == 0.0; };
+  const std::string diag = list({{"Xa", unusable(m.Xa)}, {"Yb", unusable(m.Yb)}, {"Zcol", unusable(m.Zcol)}});
+  if (!diag.empty()) {
+    throw std::invalid_argument("controller model: " + diag +
+                                ": must be finite and non-zero (the force input matrix J is not invertible)");
   }
-  if ((params.llc.kp_per_s2.array() < 0.0).any() || (params.llc.kd_per_s.array() < 0.0).any()) {
-    throw std::invalid_argument("LLC: gains must be non-negative");
+  const std::string coupling = list({{"Za", !std::isfinite(m.Za)}, {"Zb", !std::isfinite(m.Zb)}});
+  if (!coupling.empty()) throw std::invalid_argument("controller model: " + coupling + ": must be finite");
+  if (!(std::isfinite(m.m) && m.m > 0.0)) {
+    throw std::invalid_argument("controller model: m: must be finite and > 0");
+  }
+}
+
+LowLevelController::LowLevelController(const ControllerParams& params) : params_(params) {
+  ValidateInvertibleForceModel(params.model);
+  const auto negative = [](const Vec3& g) { return !(g.array() >= 0.0).all(); };
+  const bool bad_kp = negative(params.llc.kp_per_s2), bad_kd = negative(params.llc.kd_per_s);
+  if (bad_kp || bad_kd) {
+    throw std::invalid_argument(std::string("controller llc: ") +
+                                (bad_kp && bad_kd ? "kp_per_s2, kd_per_s" : bad_kp ? "kp_per_s2" : "kd_per_s") +
+                                ": must be >= 0 in every axis");
   }
 }
 
 bool LowLevelController::Update(const HelicopterEstimate& est, const PositionReference& ref,
-                                double dped, double tension_N, const Vec3& l_B) {
+                                double dped, double tension_N, const Vec3& l_H) {
   // Commanded acceleration and its inversion through the force model.
   const Mat3 R_NH = RotationFromEuler(est.euler_rad);
-  const Vec3 v_B = R_NH.transpose() * est.v_NH_N;
-  out_.v_cmd_N = LlcAcceleration(params_.llc, est, ref);
-  const Vec3 abc = LlcInversion(params_.model, R_NH, v_B, est.w_NH_H, dped, tension_N, l_B,
-                                out_.v_cmd_N);
+  const Vec3 v_H = R_NH.transpose() * est.v_NH_N;
+  out_.a_cmd_N = LlcAcceleration(params_.llc, est, ref);
+  const Vec3 abc = LlcInversion(params_.model, R_NH, v_H, est.w_NH_H, dped, tension_N, l_H,
+                                out_.a_cmd_N);
   if (!abc.allFinite()) return false;
   // Clamp to the actuator limits and flag what was cut.
   const InputLimits& L = params_.limits;

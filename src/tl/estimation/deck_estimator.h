@@ -89,7 +89,7 @@ struct DeckEstimatorParams {
   void Validate() const;  // throws std::invalid_argument("DeckEstimatorParams.<field>: ...")
 };
 
-enum class DeckUpdateStatus {
+enum class [[nodiscard]] DeckUpdateStatus {
   kFused,      // sample fused
   kRejected,   // failed the innovation gate; state unchanged
   kStale,      // measured_tick before the channel's last fused sample; ignored
@@ -122,7 +122,7 @@ class DeckEstimator {
   // not every channel has been fused at least once (out is still written).
   // Euler rates and accelerations are the derivatives of the ZYX Euler angles; yaw is
   // wrapped to (-pi, pi].
-  bool Predict(long long tick, DeckState* out) const;
+  [[nodiscard]] bool Predict(long long tick, DeckState* out) const;
 
   DeckEstimatorHealth health(long long tick) const;
   // Current estimate (the guess before the first sample); NaN for an invalid c or mode.

@@ -49,7 +49,7 @@ struct HeliEstimatorParams {
   void Validate() const;
 };
 
-enum class HeliEstimatorStatus {
+enum class [[nodiscard]] HeliEstimatorStatus {
   kOk,
   // sample's measured_tick unusable: before the filter's tick (GNSS) or not after the last
   // sample's (AHRS), after the current tick, out of the buffer, or no Step yet; ignored

@@ -39,6 +39,26 @@ void Navigator::Reset() {
   heli_started_ = false;
 }
 
+void Navigator::Count(HeliEstimatorStatus s) {
+  switch (s) {
+    case HeliEstimatorStatus::kOk: return;
+    case HeliEstimatorStatus::kNotStarted: return;  // a first fix without position: waits
+    case HeliEstimatorStatus::kStale: ++counters_.stale; return;
+    case HeliEstimatorStatus::kNonFinite: ++counters_.nonfinite; return;
+    case HeliEstimatorStatus::kSingularPitch: ++counters_.singular_pitch; return;
+    case HeliEstimatorStatus::kTickNotIncreasing: ++counters_.tick_not_increasing; return;
+  }
+}
+
+void Navigator::Count(DeckUpdateStatus s) {
+  switch (s) {
+    case DeckUpdateStatus::kFused: return;
+    case DeckUpdateStatus::kRejected: return;  // the filter's own count: deck_rejected
+    case DeckUpdateStatus::kStale: ++counters_.stale; return;
+    case DeckUpdateStatus::kNonFinite: ++counters_.nonfinite; return;
+  }
+}
+
 const Navigator::Snapshot* Navigator::At(long long tick) const {
   if (tick < 0) return nullptr;
   const Snapshot& s = history_[static_cast<size_t>(tick % kHistory)];
@@ -56,16 +76,16 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
     out_.heli.w_NH_H = f.body_rates.value;
     out_.heli_healthy = heli_started_;
   } else {
-    heli_.Step(tick, a_cmd_N, f.body_rates.value, f.body_rates.valid);
+    Count(heli_.Step(tick, a_cmd_N, f.body_rates.value, f.body_rates.valid));
     const bool same_fix = f.gnss_position.fresh && f.gnss_velocity.fresh &&
                           f.gnss_position.measured_tick == f.gnss_velocity.measured_tick;
     if (same_fix) {
-      heli_.FuseGnss(f.gnss_position.measured_tick, &f.gnss_position.value, &f.gnss_velocity.value);
+      Count(heli_.FuseGnss(f.gnss_position.measured_tick, &f.gnss_position.value, &f.gnss_velocity.value));
     } else {
-      if (f.gnss_position.fresh) heli_.FuseGnss(f.gnss_position.measured_tick, &f.gnss_position.value, nullptr);
-      if (f.gnss_velocity.fresh) heli_.FuseGnss(f.gnss_velocity.measured_tick, nullptr, &f.gnss_velocity.value);
+      if (f.gnss_position.fresh) Count(heli_.FuseGnss(f.gnss_position.measured_tick, &f.gnss_position.value, nullptr));
+      if (f.gnss_velocity.fresh) Count(heli_.FuseGnss(f.gnss_velocity.measured_tick, nullptr, &f.gnss_velocity.value));
     }
-    if (f.ahrs_euler.fresh) heli_.FuseAhrs(f.ahrs_euler.measured_tick, f.ahrs_euler.value);
+    if (f.ahrs_euler.fresh) Count(heli_.FuseAhrs(f.ahrs_euler.measured_tick, f.ahrs_euler.value));
     heli_started_ = heli_.Estimate(&out_.heli) != HeliEstimatorStatus::kNotStarted;
     out_.heli_healthy = heli_started_ && heli_.healthy();
   }
@@ -93,7 +113,7 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
       const Vec3 p = DeckPositionFromTether(s->p_NH_N, s->R_NH, params_.r_HC_H, snap.length_m,
                                             f.cable_angles_heli.value[0], f.cable_angles_heli.value[1]);
       for (int i = 0; i < 3; ++i) {
-        deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]);
+        Count(deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]));
       }
       out_.deck_pos_meas_N = p;
       out_.deck_pos_meas_tick = s->tick;
@@ -122,8 +142,8 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
         ++counters_.tilt_solved;
         roll_prev_rad_ = r.roll_rad;
         pitch_prev_rad_ = r.pitch_rad;
-        deck_.Update(kDeckRoll, s->tick, r.roll_rad);
-        deck_.Update(kDeckPitch, s->tick, r.pitch_rad);
+        Count(deck_.Update(kDeckRoll, s->tick, r.roll_rad));
+        Count(deck_.Update(kDeckPitch, s->tick, r.pitch_rad));
         out_.deck_roll_meas_rad = r.roll_rad;
         out_.deck_pitch_meas_rad = r.pitch_rad;
         out_.deck_tilt_meas_tick = s->tick;
@@ -138,7 +158,7 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
 
   // 5. The ship's heading feeds the yaw channel directly.
   if (f.ship_heading.fresh) {
-    deck_.Update(kDeckYaw, f.ship_heading.measured_tick, f.ship_heading.value[0]);
+    Count(deck_.Update(kDeckYaw, f.ship_heading.measured_tick, f.ship_heading.value[0]));
   }
 
   // 6. The deck state now, and whether the controller may use the whole output.

@@ -66,6 +66,12 @@ struct NavigatorCounters {
   long long tilt_inconsistent = 0;  // E15 samples with no real solution
   long long deck_rejected = 0;      // deck samples the filter's gate rejected (its own count)
   long long missing_history = 0;    // late samples whose tick's helicopter estimate was gone
+  // What the two filters refused, by the status they returned (none is dropped silently):
+  long long stale = 0;              // samples kStale (HeliEstimator or DeckEstimator): ignored
+  long long nonfinite = 0;          // samples or inputs kNonFinite: ignored (a held value used)
+  long long singular_pitch = 0;     // HeliEstimator::Step kSingularPitch: attitude integrated
+                                    // with |cos(pitch)| held at its floor
+  long long tick_not_increasing = 0;  // HeliEstimator::Step kTickNotIncreasing: a caller error
 };
 
 class Navigator {
@@ -77,7 +83,8 @@ class Navigator {
   // for the interval that ends at this tick (m/s^2, N); r_fb: the flight computer's own
   // yaw-damper state, passed through. Returns false when the output is not ready yet.
   // No allocation, no throw.
-  bool Step(long long tick, const SensorFrame& frame, const Vec3& a_cmd_N, double r_fb);
+  [[nodiscard]] bool Step(long long tick, const SensorFrame& frame, const Vec3& a_cmd_N,
+                          double r_fb);
 
   const NavigatorOutput& output() const { return out_; }
   const NavigatorCounters& counters() const { return counters_; }
@@ -110,6 +117,9 @@ class Navigator {
   bool rel_started_ = false;
   long long rel_last_fix_tick_ = -1;
   void RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_meas_N, long long meas_tick);
+  // Counts a helicopter-filter or deck-filter status other than the expected ones.
+  void Count(HeliEstimatorStatus s);
+  void Count(DeckUpdateStatus s);
   bool heli_started_ = false;
 };
 

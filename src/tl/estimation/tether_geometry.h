@@ -17,7 +17,7 @@ namespace tl {
 Vec3 DeckPositionFromTether(const Vec3& p_NH_N, const Mat3& R_NH, const Vec3& r_HC_H,
                             double length_m, double alpha_rad, double beta_rad);
 
-enum class DeckTiltStatus {
+enum class [[nodiscard]] DeckTiltStatus {
   kOk,            // roll/pitch solved
   kDegenerate,    // conditioning <= degenerate_tol: the direction does not fix them
   kInconsistent,  // no real pitch: the two directions cannot be one line given psi_S

@@ -49,17 +49,17 @@ Mat3 MomentInputMatrix(const HelicopterParams& p) {
 
 Mat3 Inertia(const HelicopterParams& p) { return Vec3(p.Ixx, p.Iyy, p.Izz).asDiagonal(); }
 
-Wrench BodyWrench(const HelicopterParams& p, const Mat3& R_NH, const Vec3& v_B,
-                  const Vec3& w_B, double r_fb, const Inputs& u, const Vec3& l_B) {
+Wrench BodyWrench(const HelicopterParams& p, const Mat3& R_NH, const Vec3& v_H,
+                  const Vec3& w_H, double r_fb, const Inputs& u, const Vec3& l_H) {
   const Vec3 abc(u.a, u.b, u.dcol);
-  const Vec3 f_cable_B = u.tension_N * l_B;
+  const Vec3 f_cable_H = u.tension_N * l_H;
   // E6: aerodynamic and rotor force (scaled by mass), cable, gravity.
   Wrench w;
-  w.force_B = p.m * (AeroForcePerMass(p, v_B, w_B, u.dped) + ForceInputMatrix(p) * abc) +
-              f_cable_B + R_NH.transpose() * Vec3(0.0, 0.0, p.m * p.g_mps2);
+  w.force_H = p.m * (AeroForcePerMass(p, v_H, w_H, u.dped) + ForceInputMatrix(p) * abc) +
+              f_cable_H + R_NH.transpose() * Vec3(0.0, 0.0, p.m * p.g_mps2);
   // E7: aerodynamic moment, rotor moments, tail rotor, cable moment about the CoM.
-  w.moment_B = AeroMoment(p, v_B, w_B, r_fb) + MomentInputMatrix(p) * abc +
-               Vec3(0.0, 0.0, p.Izz * p.Nped * u.dped) + p.r_HC_H.cross(f_cable_B);
+  w.moment_H = AeroMoment(p, v_H, w_H, r_fb) + MomentInputMatrix(p) * abc +
+               Vec3(0.0, 0.0, p.Izz * p.Nped * u.dped) + p.r_HC_H.cross(f_cable_H);
   return w;
 }
 

@@ -38,25 +38,27 @@ struct NamedParam {
 };
 const std::array<NamedParam, 47>& HelicopterParamTable();
 
+// The body frame is H throughout: v_H = v_NH_H (m/s), w_H = w_NH_H (rad/s), l_H the cable's
+// unit vector helicopter -> deck, all in H axes.
 // f_u: aerodynamic force per unit mass in body axes (m/s^2).
-Vec3 AeroForcePerMass(const HelicopterParams& p, const Vec3& v_B, const Vec3& w_B, double dped);
+Vec3 AeroForcePerMass(const HelicopterParams& p, const Vec3& v_H, const Vec3& w_H, double dped);
 // J: force per unit mass per unit of [a, b, dcol].
 Mat3 ForceInputMatrix(const HelicopterParams& p);
 // f_w: aerodynamic moment in body axes (N m).
-Vec3 AeroMoment(const HelicopterParams& p, const Vec3& v_B, const Vec3& w_B, double r_fb);
+Vec3 AeroMoment(const HelicopterParams& p, const Vec3& v_H, const Vec3& w_H, double r_fb);
 // M_abdcol: moment (N m) per unit of [a, b, dcol].
 Mat3 MomentInputMatrix(const HelicopterParams& p);
 // Inertia diag(Ixx, Iyy, Izz) (kg m^2).
 Mat3 Inertia(const HelicopterParams& p);
 
-// Total force and moment about the CoM in body axes, for inputs u and a cable pulling
-// with u.tension_N along the unit vector l_B (helicopter -> deck, body axes).
+// Total force and moment about the CoM in body axes H (N, N m), for inputs u and a cable pulling
+// with u.tension_N along the unit vector l_H (helicopter -> deck, body axes).
 struct Wrench {
-  Vec3 force_B;
-  Vec3 moment_B;
+  Vec3 force_H;
+  Vec3 moment_H;
 };
-Wrench BodyWrench(const HelicopterParams& p, const Mat3& R_NH, const Vec3& v_B,
-                  const Vec3& w_B, double r_fb, const Inputs& u, const Vec3& l_B);
+Wrench BodyWrench(const HelicopterParams& p, const Mat3& R_NH, const Vec3& v_H,
+                  const Vec3& w_H, double r_fb, const Inputs& u, const Vec3& l_H);
 
 // The yaw damper's first-order law r_fb_dot = Kr r + Krfb r_fb ([decision] MODEL.md 2).
 inline double YawDamperRate(const HelicopterParams& p, double r, double r_fb) {

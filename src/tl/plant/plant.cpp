@@ -21,7 +21,7 @@ CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const 
   const Vec3 d_N = p_NS_N - (p_NH_N + R_NH * p.r_HC_H);
   CableGeometry c;
   c.length_m = d_N.norm();
-  if (c.length_m > 0.0) c.l_B = R_NH.transpose() * (d_N / c.length_m);
+  if (c.length_m > 0.0) c.l_H = R_NH.transpose() * (d_N / c.length_m);
   return c;
 }
 
@@ -41,17 +41,17 @@ PlantStatus PlantDerivative(const PlantParams& params, const StateVec& x, const 
   // Wrench with the tension clamped at zero: the cable only pulls.
   Inputs applied = u;
   applied.tension_N = std::max(u.tension_N, 0.0);
-  const Vec3 v_B = VelB(x), w_B = RateB(x);
+  const Vec3 v_H = VelH(x), w_H = RateH(x);
   const double r_fb = x[idx::kRfb];
-  const Wrench wr = BodyWrench(p, R_NH, v_B, w_B, r_fb, applied, cable.l_B);
+  const Wrench wr = BodyWrench(p, R_NH, v_H, w_H, r_fb, applied, cable.l_H);
 
   // Newton-Euler in body axes (E2) and the kinematics (E3).
   const Vec3 I = Vec3(p.Ixx, p.Iyy, p.Izz);
-  x_dot->segment<3>(idx::kPos) = R_NH * v_B;
-  x_dot->segment<3>(idx::kEuler) = EulerRateMatrix(trig) * w_B;
-  x_dot->segment<3>(idx::kVel) = wr.force_B / p.m - w_B.cross(v_B);
-  x_dot->segment<3>(idx::kRate) = (wr.moment_B - w_B.cross(I.cwiseProduct(w_B))).cwiseQuotient(I);
-  (*x_dot)[idx::kRfb] = YawDamperRate(p, w_B[2], r_fb);
+  x_dot->segment<3>(idx::kPos) = R_NH * v_H;
+  x_dot->segment<3>(idx::kEuler) = EulerRateMatrix(trig) * w_H;
+  x_dot->segment<3>(idx::kVel) = wr.force_H / p.m - w_H.cross(v_H);
+  x_dot->segment<3>(idx::kRate) = (wr.moment_H - w_H.cross(I.cwiseProduct(w_H))).cwiseQuotient(I);
+  (*x_dot)[idx::kRfb] = YawDamperRate(p, w_H[2], r_fb);
 
   if (out != nullptr) {
     out->cable = cable;

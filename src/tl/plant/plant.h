@@ -17,10 +17,10 @@ struct PlantParams {
 // Straight cable from the attachment point A_H = p_NH_N + R_NH r_HC to the anchor A_S.
 struct CableGeometry {
   double length_m = 0.0;
-  Vec3 l_B = Vec3::UnitZ();  // unit vector helicopter -> deck, body axes
+  Vec3 l_H = Vec3::UnitZ();  // unit vector helicopter -> deck, body axes
 };
 
-enum class PlantStatus { kOk, kNonFinite, kSingularAttitude, kCableCollapsed };
+enum class [[nodiscard]] PlantStatus { kOk, kNonFinite, kSingularAttitude, kCableCollapsed };
 const char* ToString(PlantStatus s);
 
 // What the plant applied besides the state derivative.

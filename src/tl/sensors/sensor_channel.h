@@ -101,7 +101,7 @@ struct SensorChannelState {
 template <int N>
 using SensorOutput = Sample<N>;
 
-enum class SensorStatus {
+enum class [[nodiscard]] SensorStatus {
   kOk,
   kNonFiniteTruth,      // truth had a NaN/Inf on a sample tick: the sample counts as dropped
   kTickNotIncreasing,   // tick < 0 or not after the previous tick: nothing changed, out untouched

@@ -4,11 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "tl/common/units.h"
+
 namespace tl {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Whole ticks nearest to a duration; the sample period is at least one tick.
 int Ticks(double duration_s, double tick_s, int min_ticks, const char* what) {
@@ -116,15 +116,15 @@ SensorSuiteParams DefaultSensorSuiteParams(double tick_s) {
   // Xsens MTi-600 class): roll/pitch 0.05-0.1 deg -> 0.05 deg; GNSS-aided heading ~0.1-0.2
   // deg -> 0.1 deg. Output at 100-200 Hz -> 100 Hz; one 10 ms frame of latency.
   s.ahrs_euler = Channel<3>(tick_s, 100.0, 0.01, "ahrs_euler latency");
-  s.ahrs_euler.sigma << 0.05 * kDeg, 0.05 * kDeg, 0.1 * kDeg;
+  s.ahrs_euler.sigma << 0.05 * kRadPerDeg, 0.05 * kRadPerDeg, 0.1 * kRadPerDeg;
 
   // Body rates, MEMS gyros of the same class: noise density ~0.0035 deg/s/sqrt(Hz)
   // (VN-100/200 datasheet) over a ~50 Hz bandwidth -> 0.025 deg/s, taken as 0.03 deg/s;
   // in-run bias stability 5-10 deg/h -> a bias walk of 3e-4 deg/s/sqrt(s) (about 10 deg/h
   // after 100 s). 100 Hz, no latency beyond the tick.
   s.body_rates = Channel<3>(tick_s, 100.0, 0.0, "body_rates latency");
-  s.body_rates.sigma.setConstant(0.03 * kDeg);
-  s.body_rates.bias_walk_sigma_per_sqrt_s.setConstant(3e-4 * kDeg);
+  s.body_rates.sigma.setConstant(0.03 * kRadPerDeg);
+  s.body_rates.bias_walk_sigma_per_sqrt_s.setConstant(3e-4 * kRadPerDeg);
 
   // Cable length from the winch drum encoder: ~1 mm resolution of the paid-out length
   // (incremental encoder on the drum) -> quantum 1 mm; drum layering and stretch as 2 mm
@@ -138,20 +138,20 @@ SensorSuiteParams DefaultSensorSuiteParams(double tick_s) {
   // integral nonlinearity plus gimbal play ~0.05 deg noise. 100 Hz, no latency.
   const double q14 = 2.0 * 3.14159265358979323846 / 16384.0;
   s.cable_angles_heli = Channel<2>(tick_s, 100.0, 0.0, "cable_angles_heli latency");
-  s.cable_angles_heli.sigma.setConstant(0.05 * kDeg);
+  s.cable_angles_heli.sigma.setConstant(0.05 * kRadPerDeg);
   s.cable_angles_heli.quantum.setConstant(q14);
 
   // Cable angles at the deck end: the same encoders, but read on the ship and sent up over
   // the data link: 50 Hz and 30 ms of link latency [decision].
   s.cable_angles_deck = Channel<2>(tick_s, 50.0, 0.03, "cable_angles_deck latency");
-  s.cable_angles_deck.sigma.setConstant(0.05 * kDeg);
+  s.cable_angles_deck.sigma.setConstant(0.05 * kRadPerDeg);
   s.cable_angles_deck.quantum.setConstant(q14);
 
   // Ship heading from the ship's gyrocompass (fibre-optic marine gyrocompass class, ~0.1
   // deg secant latitude; NMEA HDT output at 1-10 Hz -> 10 Hz), sent over the data link:
   // 100 ms latency [decision].
   s.ship_heading = Channel<1>(tick_s, 10.0, 0.1, "ship_heading latency");
-  s.ship_heading.sigma << 0.1 * kDeg;
+  s.ship_heading.sigma << 0.1 * kRadPerDeg;
 
   s.Validate();
   return s;

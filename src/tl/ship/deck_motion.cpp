@@ -3,12 +3,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "tl/common/units.h"
+
 namespace tl {
 
 DeckMotionParams PaperDeckMotion() {
   DeckMotionParams p;
   p.kind = DeckKind::kPaper;
-  const double deg5 = 5.0 * std::numbers::pi / 180.0;
+  const double deg5 = DegToRad(5.0);
   p.terms[kHeave] = {{0.2, 0.5, 0.0}};
   p.terms[kRoll] = {{deg5, 0.5, 0.0}};
   p.terms[kPitch] = {{deg5, 0.5, 0.0}};
@@ -22,7 +24,7 @@ DeckState DeckAt(const DeckMotionParams& params, double t) {
   double q[kNumDeckDof] = {}, qd[kNumDeckDof] = {}, qdd[kNumDeckDof] = {};
   for (int k = 0; k < kNumDeckDof; ++k) {
     for (const SineTerm& s : params.terms[k]) {
-      const double w = 2.0 * std::numbers::pi * s.freq_hz;
+      const double w = HzToRadps(s.freq_hz);
       const double arg = w * t + s.phase_rad;
       const double sn = std::sin(arg), cs = std::cos(arg);
       q[k] += s.amp * sn;
@@ -44,7 +46,7 @@ Vec3 DeckAnchorAt(const DeckMotionParams& params, double t) {
   if (params.kind == DeckKind::kStatic) return p;
   for (int k = kSurge; k <= kHeave; ++k) {
     for (const SineTerm& s : params.terms[k]) {
-      p[k] += s.amp * std::sin(2.0 * std::numbers::pi * s.freq_hz * t + s.phase_rad);
+      p[k] += s.amp * std::sin(HzToRadps(s.freq_hz) * t + s.phase_rad);
     }
   }
   return p;

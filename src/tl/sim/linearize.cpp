@@ -24,8 +24,8 @@ StateVec Step(const Scenario& base, const StateVec& x0) {
   s.initial.position_given = true;
   s.initial.position_m = PosN(x0);
   s.initial.euler_rad = Euler(x0);
-  s.initial.velocity_body_mps = VelB(x0);
-  s.initial.rate_body_radps = RateB(x0);
+  s.initial.velocity_body_mps = VelH(x0);
+  s.initial.rate_body_radps = RateH(x0);
   s.initial.r_fb = x0[idx::kRfb];
   const RunResult r = Simulate(s, nullptr);
   if (!r.ok) throw std::runtime_error("linearize: a perturbed run stopped: " + r.reason);

@@ -31,6 +31,10 @@ void WindowMetrics::AddTick(const TrackingErrors& err, const Inputs& u) {
 void WindowMetrics::AddSolve(bool met, double residual_Nm, int iterations) {
   ++hlc_solves;
   if (!met) ++hlc_failures;
+  if (!std::isfinite(residual_Nm)) {
+    ++hlc_nonfinite;
+    return;
+  }
   hlc_max_residual_Nm = std::max(hlc_max_residual_Nm, residual_Nm);
   hlc_max_iterations = std::max(hlc_max_iterations, iterations);
 }

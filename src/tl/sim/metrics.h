@@ -50,6 +50,10 @@ struct EstimationMetrics {
   std::array<RmsMax, 2> meas_att_rad;                         // raw E15 roll, pitch
   long long dropouts = 0, degenerate = 0, inconsistent = 0, rejected = 0;
   long long not_ready_ticks = 0, deck_unhealthy_ticks = 0, heli_unhealthy_ticks = 0;
+  // Statuses the sensors and the navigator's filters returned that are not a fused sample
+  // (NavigatorCounters; SensorStatus::kNonFiniteTruth ticks): counted, never dropped.
+  long long stale = 0, nonfinite = 0, singular_pitch = 0, missing_history = 0;
+  long long sensor_nonfinite_truth = 0;
 };
 
 struct WindowMetrics {
@@ -57,7 +61,9 @@ struct WindowMetrics {
   double max_abs_x_rel_m = 0.0, max_abs_y_rel_m = 0.0, max_abs_z_err_m = 0.0;
   Vec3 max_abs_att_err_rad = Vec3::Zero();
   std::array<double, 5> input_min, input_max;
-  long long hlc_solves = 0, hlc_failures = 0;
+  // HLC solves, those not kMet (failures), and of those the ones whose residual was not
+  // finite (nonfinite: kNonFinite, which also ends the run).
+  long long hlc_solves = 0, hlc_failures = 0, hlc_nonfinite = 0;
   double hlc_max_residual_Nm = 0.0;
   int hlc_max_iterations = 0;
   std::array<long long, 6> saturations{};
@@ -70,7 +76,8 @@ struct WindowMetrics {
   }
   // One plant tick: its tracking errors and the inputs acting.
   void AddTick(const TrackingErrors& err, const Inputs& u);
-  // One HLC solve and whether it met the required moment.
+  // One HLC solve and whether it met the required moment. A non-finite residual is
+  // counted in hlc_nonfinite and kept out of hlc_max_residual_Nm (which stays a number).
   void AddSolve(bool met, double residual_Nm, int iterations);
 };
 

@@ -49,7 +49,7 @@ class CsvTrajectoryWriter : public TrajectorySink {
   ~CsvTrajectoryWriter() override;
   void Add(const LogRow& row) override;
   // Flushes and renames to trajectory.csv; false on an I/O error.
-  bool Commit();
+  [[nodiscard]] bool Commit();
 
  private:
   void Flush();
@@ -68,6 +68,6 @@ class CsvTrajectoryWriter : public TrajectorySink {
 char* FormatDecimal(double v, char* buf);
 
 // Writes text to path atomically (temporary file, then rename); false on error.
-bool WriteFileAtomically(const std::string& path, const std::string& text);
+[[nodiscard]] bool WriteFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace tl

@@ -14,6 +14,7 @@
 #include "tl/control/llc.h"
 #include "tl/estimation/navigator.h"
 #include "tl/estimation/tether_geometry.h"
+#include "tl/common/units.h"
 #include "tl/sensors/sensor_suite.h"
 #include "tl/sim/truth_adapter.h"
 
@@ -22,8 +23,7 @@ namespace tl {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kPitchLimit_rad = (90.0 - 5.0) * kDegToRad;
+constexpr double kPitchLimit_rad = DegToRad(90.0 - 5.0);
 
 std::string At(const char* what, double t) {
   std::ostringstream s;
@@ -54,8 +54,8 @@ SensorTruth TruthForSensors(const HelicopterEstimate& truth, const CableGeometry
   t.euler_rad = truth.euler_rad;
   t.w_NH_H = truth.w_NH_H;
   t.cable_length_m = cable.length_m;
-  AnglesFromUnit(cable.l_B, &t.alpha_rad, &t.beta_rad);
-  DeckEndAngles(RotationFromEuler(deck.euler_rad), R_NH * cable.l_B, &t.alpha_s_rad, &t.beta_s_rad);
+  AnglesFromUnit(cable.l_H, &t.alpha_rad, &t.beta_rad);
+  DeckEndAngles(RotationFromEuler(deck.euler_rad), R_NH * cable.l_H, &t.alpha_s_rad, &t.beta_s_rad);
   t.psi_s_rad = deck.euler_rad[2];
   return t;
 }
@@ -70,6 +70,10 @@ void RecordEstimation(const Scenario& s, const Sensing& sn, const HelicopterEsti
   m->degenerate += c.tilt_degenerate - p.tilt_degenerate;
   m->inconsistent += c.tilt_inconsistent - p.tilt_inconsistent;
   m->rejected += c.deck_rejected - p.deck_rejected;
+  m->stale += c.stale - p.stale;
+  m->nonfinite += c.nonfinite - p.nonfinite;
+  m->singular_pitch += c.singular_pitch - p.singular_pitch;
+  m->missing_history += c.missing_history - p.missing_history;
   if (!o.ready) {
     ++m->not_ready_ticks;
     return;
@@ -112,7 +116,7 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   const bool measured = !open_loop && s.sensing.mode == SensingMode::kMeasured;
   const double dt = s.sim.dt_s;
   const HelicopterParams& heli = s.plant.heli;
-  const double max_att_err_rad = s.sim.max_att_err_deg * kDegToRad;
+  const double max_att_err_rad = DegToRad(s.sim.max_att_err_deg);
 
   // Controllers (closed loop only) and the held commands.
   LowLevelController llc(s.controller);
@@ -128,9 +132,10 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   Inputs trim;
   bool engaged = !measured;  // the controller runs on what it sees
   Vec3 a_cmd_N = Vec3::Zero();  // the LLC's last commanded acceleration
+  bool trim_ok = true;          // the hover trim is usable (finite)
   if (measured) {
     sensing = std::make_unique<Sensing>(s);
-    llc.Update(HelicopterEstimate{}, PositionReference{}, 0.0, held.tension_N, Vec3::UnitZ());
+    trim_ok = llc.Update(HelicopterEstimate{}, PositionReference{}, 0.0, held.tension_N, Vec3::UnitZ());
     const Vec3& abc = llc.output().abc;
     trim = {abc[0], abc[1], abc[2], 0.0, held.tension_N};
     u = trim;
@@ -142,6 +147,13 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
   for (;; ++k) {
     const double t = static_cast<double>(k) * dt;
     res.sim_time_s = t;
+    const bool settled = t >= s.settle_s - 1e-12;
+    // Applies f to the whole-run metrics and, once settled, to the settled window's.
+    const auto record = [&](auto&& f) {
+      f(res.whole);
+      if (settled) f(res.settled);
+    };
+    if (!trim_ok) { res.ok = false; res.reason = At("LLC hover trim not usable (non-finite)", t); break; }
     // Stop on numerical trouble before anything of this tick is logged.
     if (!x.allFinite()) { res.ok = false; res.reason = At("non-finite state", t); break; }
     if (std::abs(x[idx::kEuler + 1]) > kPitchLimit_rad) {
@@ -170,9 +182,19 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     CableMeasurement meas = TrueCable(cable);
     bool engage_now = false;
     if (measured) {
-      StepSensorSuite(s.sensing.sensors, &sensing->sensors, k, TruthForSensors(truth, cable, R_NH, deck),
-                      &sensing->frame);
+      // A non-finite truth loses that sample (a dropout, counted); the other statuses are
+      // errors of the loop itself and end the run.
+      const SensorStatus ss = StepSensorSuite(s.sensing.sensors, &sensing->sensors, k,
+                                              TruthForSensors(truth, cable, R_NH, deck), &sensing->frame);
+      if (ss == SensorStatus::kNonFiniteTruth) {
+        record([](WindowMetrics& m) { ++m.est.sensor_nonfinite_truth; });
+      } else if (ss != SensorStatus::kOk) {
+        res.ok = false; res.reason = At((std::string("sensors: ") + ToString(ss)).c_str(), t); break;
+      }
       const bool ready = sensing->nav.Step(k, sensing->frame, a_cmd_N, x[idx::kRfb]);
+      if (sensing->nav.counters().tick_not_increasing != 0) {  // the loop's own error
+        res.ok = false; res.reason = At("navigator: tick not increasing", t); break;
+      }
       const NavigatorOutput& o = sensing->nav.output();
       est = o.heli;
       deck_seen = o.deck;
@@ -182,14 +204,8 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
         hlc.Reset(est, deck_seen);
       }
     }
-    const Vec3 l_meas_B = UnitFromAngles(meas.alpha_rad, meas.beta_rad);
+    const Vec3 l_meas_H = UnitFromAngles(meas.alpha_rad, meas.beta_rad);
     const double z_ref_seen = deck_seen.p_NS_N[2] - s.controller.h_d_m;
-    const bool settled = t >= s.settle_s - 1e-12;
-    // Applies f to the whole-run metrics and, once settled, to the settled window's.
-    const auto record = [&](auto&& f) {
-      f(res.whole);
-      if (settled) f(res.settled);
-    };
     if (measured) {
       record([&](WindowMetrics& m) { RecordEstimation(s, *sensing, truth, deck, &m.est); });
       sensing->prev_counters = sensing->nav.counters();
@@ -205,7 +221,16 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     } else if (engaged) {
       if (k % s.hlc_every == 0 || engage_now) {
         if (!hlc.Update(est, deck_seen, meas)) {
-          res.ok = false; res.reason = At("HLC output not usable (invalid input)", t); break;
+          // A non-finite residual is a solve that failed: counted, and the run says so.
+          if (hlc.output().status == HlcStatus::kNonFinite) {
+            const double r = hlc.output().residual_Nm;
+            record([&](WindowMetrics& m) { m.AddSolve(false, r, hlc.output().iterations); });
+            res.ok = false;
+            res.reason = At("HLC moment residual not finite (the controller model's or the required moment overflows)", t);
+          } else {
+            res.ok = false; res.reason = At("HLC output not usable (invalid input)", t);
+          }
+          break;
         }
         held = hlc.output();
         // A limit counts as saturating when the solve sits on it (for F: away from
@@ -225,12 +250,12 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
         ref.p_N = Vec3(held.x_d_m, held.y_d_m, z_ref_seen);
         ref.v_N = Vec3(0.0, 0.0, deck_seen.v_NS_N[2]);
         ref.a_N = Vec3(0.0, 0.0, deck_seen.a_NS_N[2]);
-        if (!llc.Update(est, ref, held.dped, held.tension_N, l_meas_B)) {
+        if (!llc.Update(est, ref, held.dped, held.tension_N, l_meas_H)) {
           res.ok = false; res.reason = At("LLC output not usable (non-finite)", t); break;
         }
         const LlcOutput& lo = llc.output();
         u = {lo.abc[0], lo.abc[1], lo.abc[2], held.dped, held.tension_N};
-        a_cmd_N = lo.v_cmd_N;
+        a_cmd_N = lo.a_cmd_N;
         record([&](WindowMetrics& m) {
           for (int i = 0; i < 3; ++i) m.saturations[i] += lo.saturated[i];
         });
@@ -277,7 +302,7 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink) {
     for (int c = 0; c < kNumDeckChannels; ++c) {
       for (int i = 0; i < nav.params().deck.num_modes; ++i) {
         res.deck_freq_hz[c][i] =
-            nav.deck().frequency_radps(static_cast<DeckChannel>(c), i) / (2.0 * std::numbers::pi);
+            RadpsToHz(nav.deck().frequency_radps(static_cast<DeckChannel>(c), i));
       }
     }
   }
@@ -290,21 +315,21 @@ namespace {
 // Metrics of a window; maxima are null when the window holds no sample (a run that
 // stopped before the settle time), never a zero that would read as perfect tracking.
 nlohmann::json WindowJson(const WindowMetrics& m) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   const auto val = [&](double v) { return m.samples > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json j;
   j["max_abs_x_rel_m"] = val(m.max_abs_x_rel_m);
   j["max_abs_y_rel_m"] = val(m.max_abs_y_rel_m);
   j["max_abs_z_err_m"] = val(m.max_abs_z_err_m);
-  j["max_abs_att_err_deg"] = {{"phi", val(m.max_abs_att_err_rad[0] * kDeg)},
-                              {"theta", val(m.max_abs_att_err_rad[1] * kDeg)},
-                              {"psi", val(m.max_abs_att_err_rad[2] * kDeg)}};
+  j["max_abs_att_err_deg"] = {{"phi", val(m.max_abs_att_err_rad[0] * kDegPerRad)},
+                              {"theta", val(m.max_abs_att_err_rad[1] * kDegPerRad)},
+                              {"psi", val(m.max_abs_att_err_rad[2] * kDegPerRad)}};
   nlohmann::json inputs, sats;
   for (int i = 0; i < 5; ++i) inputs[kInputNames[i]] = {{"min", val(m.input_min[i])}, {"max", val(m.input_max[i])}};
   for (int i = 0; i < 6; ++i) sats[kSaturationNames[i]] = m.saturations[i];
   j["inputs"] = inputs;
   j["hlc"] = {{"solves", m.hlc_solves}, {"failures", m.hlc_failures},
-              {"max_residual", m.hlc_max_residual_Nm}, {"max_iterations", m.hlc_max_iterations}};
+              {"max_residual", m.hlc_max_residual_Nm}, {"max_iterations", m.hlc_max_iterations},
+              {"nonfinite", m.hlc_nonfinite}};
   j["saturations"] = sats;
   j["negative_tension_clamps"] = m.negative_tension_clamps;
   j["samples"] = m.samples;
@@ -313,7 +338,6 @@ nlohmann::json WindowJson(const WindowMetrics& m) {
 
 // The estimation block of a measured run's window (issue 4 keys first).
 nlohmann::json EstimationJson(const EstimationMetrics& e) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   const auto rms = [](const RmsMax& r, double scale = 1.0) {
     return r.n > 0 ? nlohmann::json(r.rms() * scale) : nlohmann::json(nullptr);
   };
@@ -321,8 +345,8 @@ nlohmann::json EstimationJson(const EstimationMetrics& e) {
     return r.n > 0 ? nlohmann::json(r.max_abs * scale) : nlohmann::json(nullptr);
   };
   const auto pair = [&](const std::array<RmsMax, 2>& a, bool use_max) {
-    return nlohmann::json{{"phi", use_max ? max(a[0], kDeg) : rms(a[0], kDeg)},
-                          {"theta", use_max ? max(a[1], kDeg) : rms(a[1], kDeg)}};
+    return nlohmann::json{{"phi", use_max ? max(a[0], kDegPerRad) : rms(a[0], kDegPerRad)},
+                          {"theta", use_max ? max(a[1], kDegPerRad) : rms(a[1], kDegPerRad)}};
   };
   nlohmann::json j;
   j["deck_pos_rms_m"] = rms(e.deck_pos_m);
@@ -335,13 +359,13 @@ nlohmann::json EstimationJson(const EstimationMetrics& e) {
   j["deck_acc_rms_mps2"] = rms(e.deck_acc_mps2);
   j["deck_att_rate_rms_degps"] = pair(e.deck_rate_radps, false);
   j["deck_att_acc_rms_degps2"] = pair(e.deck_acc_radps2, false);
-  j["deck_yaw_rms_deg"] = rms(e.deck_yaw_rad, kDeg);
+  j["deck_yaw_rms_deg"] = rms(e.deck_yaw_rad, kDegPerRad);
   j["heli_pos_rms_m"] = rms(e.heli_pos_m);
   j["heli_pos_max_m"] = max(e.heli_pos_m);
   j["heli_vel_rms_mps"] = rms(e.heli_vel_mps);
-  j["heli_att_rms_deg"] = {{"phi", rms(e.heli_att_rad[0], kDeg)}, {"theta", rms(e.heli_att_rad[1], kDeg)},
-                           {"psi", rms(e.heli_att_rad[2], kDeg)}};
-  j["heli_rate_rms_degps"] = rms(e.heli_rate_radps, kDeg);
+  j["heli_att_rms_deg"] = {{"phi", rms(e.heli_att_rad[0], kDegPerRad)}, {"theta", rms(e.heli_att_rad[1], kDegPerRad)},
+                           {"psi", rms(e.heli_att_rad[2], kDegPerRad)}};
+  j["heli_rate_rms_degps"] = rms(e.heli_rate_radps, kDegPerRad);
   j["deck_meas_pos_max_m"] = max(e.meas_pos_m);
   j["deck_meas_att_max_deg"] = pair(e.meas_att_rad, true);
   j["deck_meas_att_rms_deg"] = pair(e.meas_att_rad, false);
@@ -351,6 +375,11 @@ nlohmann::json EstimationJson(const EstimationMetrics& e) {
   j["not_ready_ticks"] = e.not_ready_ticks;
   j["deck_unhealthy_ticks"] = e.deck_unhealthy_ticks;
   j["heli_unhealthy_ticks"] = e.heli_unhealthy_ticks;
+  j["stale_samples"] = e.stale;
+  j["nonfinite_samples"] = e.nonfinite;
+  j["heli_singular_pitch_ticks"] = e.singular_pitch;
+  j["missing_history"] = e.missing_history;
+  j["sensor_nonfinite_truth"] = e.sensor_nonfinite_truth;
   return j;
 }
 
