@@ -37,6 +37,20 @@ struct RunResult {
 // Runs s, sending logged rows to sink (may be null). Never throws for numerical trouble:
 // a non-finite state, |theta| within 5 deg of 90 deg, an excursion beyond
 // sim.max_excursion_m, or an unusable controller output ends the run with ok = false.
+// No status is dropped; each call site's bad status means (reason in quotes):
+//  - HLC kNonFinite: counted in hlc.nonfinite, ends the run ("HLC moment residual not
+//    finite ..."); kInvalidInput ends it ("HLC output not usable (invalid input)");
+//    kUnmet / kNotConverged are counted in hlc.failures and the run goes on.
+//  - LLC false: ends the run ("LLC output not usable (non-finite)"; at the start of a
+//    measured run "LLC hover trim not usable (non-finite)").
+//  - Sensor suite kNonFiniteTruth: that sample is lost (counted in dropouts) and the tick
+//    in estimation.sensor_nonfinite_truth; kTickNotIncreasing / kDelayLineFull are errors
+//    of this loop and end the run ("sensors: ...").
+//  - Navigator: Step's false is "not ready" (the autopilot holds its hover trim, counted
+//    in not_ready_ticks); its filters' statuses are counted (NavigatorCounters, reported
+//    as stale_samples, nonfinite_samples, heli_singular_pitch_ticks, missing_history,
+//    rejected); a tick not increasing ends the run ("navigator: tick not increasing").
+//  - Plant: any status other than kOk ends the run (its ToString).
 RunResult Simulate(const Scenario& s, TrajectorySink* sink);
 
 // summary.json text of a run (keys are a contract; see README).
