@@ -11,7 +11,7 @@ foreach(src ${_tests})
   target_link_libraries(${name} PRIVATE tl_sim GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              TL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(name MATCHES "^test_(analysis|figures|golden)")
+  if(name MATCHES "^test_(analysis|figures|golden|closed_loop_summary_finite)")
     target_link_libraries(${name} PRIVATE tl_analysis nlohmann_json::nlohmann_json PNG::PNG)
   endif()
   add_test(NAME ${name} COMMAND ${name})

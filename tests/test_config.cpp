@@ -14,6 +14,7 @@
 
 #include "temp_dir.h"
 
+#include "tl/common/units.h"
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/inputs_csv.h"
 #include "tl/config/scenario.h"
@@ -614,12 +615,11 @@ TEST(SensingKeys, PerSensorKeysInTheSensorsUnitsLandInSI) {
   EXPECT_EQ(s.seed, 42u);
   EXPECT_EQ(s.sensing.mode, tl::SensingMode::kMeasured);
   const auto& d = s.sensing.sensors.cable_angles_deck;
-  constexpr double kDegRad = 3.14159265358979323846 / 180.0;
   EXPECT_EQ(d.every_ticks, 4);
   EXPECT_EQ(d.latency_ticks, 5);
-  EXPECT_NEAR(d.sigma[0], 2 * 0.1 * kDegRad, 1e-15);  // noise_scale 2
-  EXPECT_NEAR(d.bias[1], 2 * -0.02 * kDegRad, 1e-15);
-  EXPECT_NEAR(d.quantum[0], 0.02 * kDegRad, 1e-15);    // quantization is not scaled
+  EXPECT_NEAR(d.sigma[0], 2 * 0.1 * tl::kRadPerDeg, 1e-15);  // noise_scale 2
+  EXPECT_NEAR(d.bias[1], 2 * -0.02 * tl::kRadPerDeg, 1e-15);
+  EXPECT_NEAR(d.quantum[0], 0.02 * tl::kRadPerDeg, 1e-15);    // quantization is not scaled
   EXPECT_DOUBLE_EQ(d.dropout_prob, 0.01);
   ASSERT_EQ(d.num_dropout_windows, 2);
   EXPECT_EQ(d.dropout_windows[0].start_tick, 1000);
@@ -913,5 +913,5 @@ TEST(Keys, DocsKeysMdIsTheCatalog) {
   ASSERT_NE(a, std::string::npos);
   ASSERT_NE(b, std::string::npos);
   EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), tl::KeyCatalogMarkdown(tl::DescribeScenarioKeys()))
-      << "docs/keys.md is out of date: regenerate it with build/tetherland keys --markdown";
+      << "docs/keys.md is out of date: regenerate it with scripts/update-keys-doc.sh";
 }

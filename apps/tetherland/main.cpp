@@ -27,6 +27,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tl/common/units.h"
 #include "tl/analysis/figures.h"
 #include "tl/analysis/report.h"
 #include "tl/analysis/run_data.h"
@@ -102,8 +103,7 @@ void PrintWarnings(const tl::Scenario& s) {
 }
 
 void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string& dir) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
-  const tl::WindowMetrics& m = r.settled.samples > 0 ? r.settled : r.whole;
+    const tl::WindowMetrics& m = r.settled.samples > 0 ? r.settled : r.whole;
   char window[64];
   std::snprintf(window, sizeof window, r.settled.samples > 0 ? "after %.3g s" : "whole run (stopped before %.3g s)", s.settle_s);
   std::printf("scenario %s: %s (%s), %.3g s simulated in %.3g s (%.0fx real time)\n",
@@ -112,8 +112,8 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
   std::printf("  %s: |x-x_s| <= %.3f m, |y-y_s| <= %.3f m, |z-z_d| <= %.4f m\n",
               window, m.max_abs_x_rel_m, m.max_abs_y_rel_m, m.max_abs_z_err_m);
   std::printf("  attitude error <= phi %.3f, theta %.3f, psi %.3f deg\n",
-              m.max_abs_att_err_rad[0] * kDeg, m.max_abs_att_err_rad[1] * kDeg,
-              m.max_abs_att_err_rad[2] * kDeg);
+              m.max_abs_att_err_rad[0] * tl::kDegPerRad, m.max_abs_att_err_rad[1] * tl::kDegPerRad,
+              m.max_abs_att_err_rad[2] * tl::kDegPerRad);
   if (m.samples > 0) {
     std::printf("  tension %.1f..%.1f N; HLC solves %lld, unmet %lld, max residual %.3g N m\n",
                 m.input_min[4], m.input_max[4], m.hlc_solves, m.hlc_failures, m.hlc_max_residual_Nm);
@@ -121,7 +121,7 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
   if (s.sensing.mode == tl::SensingMode::kMeasured && m.est.deck_att_rad[0].n > 0) {
     std::printf("  deck estimate: roll/pitch RMS %.3f/%.3f deg, position RMS %.4f m; dropouts %lld, "
                 "degenerate %lld\n",
-                m.est.deck_att_rad[0].rms() * kDeg, m.est.deck_att_rad[1].rms() * kDeg,
+                m.est.deck_att_rad[0].rms() * tl::kDegPerRad, m.est.deck_att_rad[1].rms() * tl::kDegPerRad,
                 m.est.deck_pos_m.rms(), m.est.dropouts, m.est.degenerate);
   }
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());

@@ -1,3 +1,4 @@
+#include "tl/common/units.h"
 #include "tl/analysis/figures.h"
 
 #include <plplot/plstream.h>
@@ -16,7 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 // Colour-map-0 of every figure, in FigureColour's order: a palette whose colours also differ
 // in grey level (the light blue of the true deck is well apart from black).
@@ -399,10 +399,10 @@ std::vector<FigurePlan> PlanFigures(const RunData& run) {
     p.curves.push_back(setpoint(c(pos_d[i])));
     p.curves.push_back(heli(c(pos[i])));
     fig4.panels.push_back(std::move(p));
-    FigurePanel a = Panel(att_label[i], {deck(Scaled(c(att_s[i]), kDeg))});
+    FigurePanel a = Panel(att_label[i], {deck(Scaled(c(att_s[i]), kDegPerRad))});
     const std::string att_est = std::string(att_s[i]) + "_est";
-    if (est && run.Find(att_est) != nullptr) a.curves.push_back(deck_est(Scaled(c(att_est), kDeg)));
-    a.curves.push_back(heli(Scaled(c(att[i]), kDeg)));
+    if (est && run.Find(att_est) != nullptr) a.curves.push_back(deck_est(Scaled(c(att_est), kDegPerRad)));
+    a.curves.push_back(heli(Scaled(c(att[i]), kDegPerRad)));
     fig4.panels.push_back(std::move(a));
   }
   fig4.legend = {deck({})};
@@ -440,9 +440,9 @@ std::vector<FigurePlan> PlanFigures(const RunData& run) {
       Plan("tracking_errors", TrackingErrorsSize(), "Tracking errors against the deck", 1);
   err.panels.push_back(Panel(
        "attitude error (deg)",
-       {{Difference(c("phi"), c("phi_s"), kDeg), C::kBlue, S::kSolid, 1.2, "φ − φs"},
-        {Difference(c("theta"), c("theta_s"), kDeg), C::kRed, S::kLongDash, 1.6, "θ − θs"},
-        {Difference(c("psi"), c("psi_s"), kDeg), C::kGreen, S::kShortDash, 1.6, "ψ − ψs"}},
+       {{Difference(c("phi"), c("phi_s"), kDegPerRad), C::kBlue, S::kSolid, 1.2, "φ − φs"},
+        {Difference(c("theta"), c("theta_s"), kDegPerRad), C::kRed, S::kLongDash, 1.6, "θ − θs"},
+        {Difference(c("psi"), c("psi_s"), kDegPerRad), C::kGreen, S::kShortDash, 1.6, "ψ − ψs"}},
        {}, {settle}, true));
   // Height error against z_S − h_d (the commanded height above the deck anchor).
   std::vector<double> z_err(t.size());

@@ -16,6 +16,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include "tl/common/units.h"
 #include "tl/config/builtin_scenarios.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
@@ -24,8 +25,6 @@ namespace tl {
 
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-constexpr double kRadpsPerHz = 2.0 * std::numbers::pi;
 constexpr double kMaxDurationS = 1e7;      // about 116 days of simulated time
 constexpr double kMaxWindowS = 1e9;        // dropout windows
 constexpr double kMaxRateHz = 1e6;
@@ -448,8 +447,11 @@ void ReadController(YamlSection sec, Scenario* s) {
   att.Vector3("kd_per_s", &c.hlc.kd_att_per_s, Range::NonNegative(), "1/s", "E20 rate gains per Euler angle");
   att.Finish();
   YamlSection xy = sec.Child("xy_hold");
-  xy.Scaled("max_offset_deg", &c.hlc.xy_hold.max_offset_rad, kRadPerDeg, Range::Closed(0.0, 30.0), "deg",
+  // In degrees, converted as (deg * pi) / 180 as it always was (outputs bit for bit).
+  double max_offset_deg = c.hlc.xy_hold.max_offset_rad * 180.0 / std::numbers::pi;
+  xy.Number("max_offset_deg", &max_offset_deg, Range::Closed(0.0, 30.0), "deg",
             "x/y hold: bound on the attitude offset from the deck that steers x, y over the anchor (0: off)");
+  c.hlc.xy_hold.max_offset_rad = max_offset_deg * std::numbers::pi / 180.0;
   xy.Number("kp_per_s2", &c.hlc.xy_hold.kp_per_s2, Range::NonNegative(), "1/s^2",
             "x/y hold: commanded x'' = -(kp e + kd e') relative to the anchor, within the bound");
   xy.Number("kd_per_s", &c.hlc.xy_hold.kd_per_s, Range::NonNegative(), "1/s", "x/y hold: velocity gain");

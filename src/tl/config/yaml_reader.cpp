@@ -54,8 +54,8 @@ std::string Describe(const YAML::Node& n) {
 }
 
 std::string RangeText(const Range& r) {
-  if (r.lo <= -Range::kBig && r.hi >= Range::kBig) return "any finite number";
-  if (r.hi >= Range::kBig) return (r.lo_open ? "> " : ">= ") + NumberText(r.lo);
+  if (r.lo <= -Range::kBig && r.hi >= Range::kBig) return "at most 1e12 in magnitude";
+  if (r.hi >= Range::kBig) return (r.lo_open ? "> " : ">= ") + NumberText(r.lo) + " (at most 1e12)";
   return std::string("in ") + (r.lo_open ? "(" : "[") + NumberText(r.lo) + ", " + NumberText(r.hi) + "]";
 }
 
@@ -236,13 +236,6 @@ void YamlSection::Number(const char* key, double* out, Range range, std::string_
                          std::string_view meaning) {
   Declare(key, "number", unit, RangeText(range), ShortNumber(*out), meaning);
   if (Has(key)) *out = ToNumber(node_[key], KeyNode(key), KeyPath(key), range);
-}
-
-void YamlSection::Scaled(const char* key, double* out_si, double to_si, Range range,
-                         std::string_view unit, std::string_view meaning) {
-  double v = *out_si / to_si;
-  Declare(key, "number", unit, RangeText(range), ShortNumber(v), meaning);
-  if (Has(key)) *out_si = ToNumber(node_[key], KeyNode(key), KeyPath(key), range) * to_si;
 }
 
 void YamlSection::Integer(const char* key, int* out, int lo, int hi, std::string_view meaning) {

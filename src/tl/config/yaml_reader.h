@@ -91,9 +91,6 @@ class YamlSection {
   // present; *out is left as it was (the default) when absent.
   void Number(const char* key, double* out, Range range, std::string_view unit,
               std::string_view meaning);
-  // A number in the user's unit stored in SI: *out_si = value * to_si.
-  void Scaled(const char* key, double* out_si, double to_si, Range range, std::string_view unit,
-              std::string_view meaning);
   void Integer(const char* key, int* out, int lo, int hi, std::string_view meaning);
   void Boolean(const char* key, bool* out, std::string_view meaning);
   void String(const char* key, std::string* out, std::string_view meaning);

@@ -49,10 +49,10 @@ class CsvTrajectoryWriter : public TrajectorySink {
   ~CsvTrajectoryWriter() override;
   void Add(const LogRow& row) override;
   // Flushes and renames to trajectory.csv; false on an I/O error.
-  bool Commit();
+  [[nodiscard]] bool Commit();
   // Flushes and closes DIR/trajectory.csv.partial without renaming it, for a caller that
   // commits several files together; false on an I/O error (the file is then removed).
-  bool Close();
+  [[nodiscard]] bool Close();
   const std::string& tmp_path() const { return tmp_path_; }
   const std::string& final_path() const { return final_path_; }
 
@@ -73,6 +73,6 @@ class CsvTrajectoryWriter : public TrajectorySink {
 char* FormatDecimal(double v, char* buf);
 
 // Writes text to path atomically (temporary file, then rename); false on error.
-bool WriteFileAtomically(const std::string& path, const std::string& text);
+[[nodiscard]] bool WriteFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace tl
