@@ -1,27 +1,92 @@
 #include "tl/config/inputs_csv.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
+#include <memory>
 
 #include "tl/config/yaml_reader.h"
 
 namespace tl {
 
-std::vector<InputSample> LoadInputsCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open input CSV file");
-  std::string line;
-  if (!std::getline(in, line)) throw ConfigError(path + ":1: empty file, expected header t,a,b,dcol,dped,F");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "t,a,b,dcol,dped,F") {
-    throw ConfigError(path + ":1: header must be exactly t,a,b,dcol,dped,F, got '" + line + "'");
+namespace {
+
+constexpr const char* kHeader = "t,a,b,dcol,dped,F";
+
+// Appends byte c to out, escaped as \xNN unless it is printable ASCII other than ' and \.
+void AppendEscaped(unsigned char c, std::string* out) {
+  if (c >= 0x20 && c < 0x7f && c != '\'' && c != '\\') {
+    out->push_back(static_cast<char>(c));
+  } else {
+    static constexpr char kHex[] = "0123456789abcdef";
+    *out += "\\x";
+    out->push_back(kHex[c >> 4]);
+    out->push_back(kHex[c & 0xf]);
   }
+}
+
+// The file's name as it starts an error line: escaped like a value (no quotes), and a
+// name longer than 200 characters keeps its last 200 behind "...".
+std::string LabelForError(const std::string& label) {
+  constexpr size_t kMax = 200;
+  std::string out;
+  const size_t start = label.size() > kMax ? label.size() - kMax : 0;
+  if (start > 0) out = "...";
+  for (size_t i = start; i < label.size(); ++i) AppendEscaped(static_cast<unsigned char>(label[i]), &out);
+  return out;
+}
+
+// Throws "label:line: what" (no line when line <= 0).
+[[noreturn]] void Fail(const std::string& label, int line, const std::string& what) {
+  std::string where = LabelForError(label);
+  if (line > 0) where += ":" + std::to_string(line);
+  throw ConfigError(where + ": " + what);
+}
+
+}  // namespace
+
+std::string QuoteForError(std::string_view value, size_t max_chars) {
+  std::string body;
+  size_t used = 0;
+  for (; used < value.size(); ++used) {
+    std::string one;
+    AppendEscaped(static_cast<unsigned char>(value[used]), &one);
+    if (body.size() + one.size() > max_chars) break;
+    body += one;
+  }
+  std::string out = "'" + body + "'";
+  if (used < value.size()) out += "... (" + std::to_string(value.size()) + " bytes)";
+  return out;
+}
+
+std::vector<InputSample> ParseInputsCsv(std::string_view text, const std::string& label) {
+  // Lines as std::getline gives them: split at '\n', no last empty line, '\r' trimmed.
+  size_t pos = 0;
+  const auto next_line = [&](std::string_view* line) {
+    if (pos >= text.size()) return false;
+    const size_t nl = text.find('\n', pos);
+    const size_t end = nl == std::string_view::npos ? text.size() : nl;
+    *line = text.substr(pos, end - pos);
+    pos = nl == std::string_view::npos ? text.size() : nl + 1;
+    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+    return true;
+  };
+
+  // The header, exactly.
+  std::string_view line;
+  if (!next_line(&line)) Fail(label, 1, std::string("empty file, expected header ") + kHeader);
+  if (line != kHeader) {
+    Fail(label, 1, std::string("header must be exactly ") + kHeader + ", got " + QuoteForError(line));
+  }
+
+  // Rows: six comma-separated finite numbers, t increasing; blank lines skipped.
   std::vector<InputSample> rows;
-  for (int lineno = 2; std::getline(in, line); ++lineno) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  for (int lineno = 2; next_line(&line); ++lineno) {
     if (line.empty()) continue;
-    // Six comma-separated finite numbers.
     double v[6];
     const char* p = line.data();
     const char* end = p + line.size();
@@ -29,17 +94,42 @@ std::vector<InputSample> LoadInputsCsv(const std::string& path) {
       const auto [q, ec] = std::from_chars(p, end, v[i]);
       const bool sep_ok = i < 5 ? (q < end && *q == ',') : q == end;
       if (ec != std::errc() || !sep_ok || !std::isfinite(v[i])) {
-        throw ConfigError(path + ":" + std::to_string(lineno) + ": expected 6 comma-separated numbers, got '" + line + "'");
+        Fail(label, lineno, "expected 6 comma-separated numbers, got " + QuoteForError(line));
       }
       if (i < 5) p = q + 1;
     }
-    if (!rows.empty() && v[0] <= rows.back().t_s) {
-      throw ConfigError(path + ":" + std::to_string(lineno) + ": t must increase from row to row");
-    }
+    if (!rows.empty() && v[0] <= rows.back().t_s) Fail(label, lineno, "t must increase from row to row");
     rows.push_back({v[0], {v[1], v[2], v[3], v[4], v[5]}});
   }
-  if (rows.empty()) throw ConfigError(path + ": no data rows after the header");
+  if (rows.empty()) Fail(label, 0, "no data rows after the header");
   return rows;
+}
+
+std::vector<InputSample> LoadInputsCsv(const std::string& path) {
+  // What the path is: only a regular file (or a link to one) is read.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    Fail(path, 0, std::string("cannot open input CSV file: ") +
+                      (err == ENOENT ? "no such file" : std::strerror(err)));
+  }
+  if (S_ISDIR(st.st_mode)) Fail(path, 0, "is a directory, expected an input CSV file");
+  if (!S_ISREG(st.st_mode)) {
+    Fail(path, 0, "not a regular file (a device, FIFO or socket), expected an input CSV file");
+  }
+
+  // Its bytes; open and read errors by their cause.
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) {
+    const int err = errno;
+    Fail(path, 0, std::string("cannot read input CSV file: ") +
+                      (err == EACCES ? "permission denied" : std::strerror(err)));
+  }
+  std::string text;
+  char buf[1 << 16];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f.get())) > 0;) text.append(buf, n);
+  if (std::ferror(f.get())) Fail(path, 0, "cannot read input CSV file: read error");
+  return ParseInputsCsv(text, path);
 }
 
 const Inputs& HoldInput(const std::vector<InputSample>& s, double t, size_t* cursor) {

@@ -2,19 +2,33 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tl/common/types.h"
 
 namespace tl {
 
+// One row: time t_s (s) and the plant's inputs held from it on (types.h: rad, Table I
+// units, N).
 struct InputSample {
   double t_s = 0.0;
   Inputs u;
 };
 
-// Reads and validates the file; throws ConfigError naming the file and line.
+// Reads and validates the file at path; throws ConfigError, one line starting with the
+// path, naming the line. A directory, a missing, an unreadable or a non-regular file
+// (device, FIFO, socket) each get their own message.
 std::vector<InputSample> LoadInputsCsv(const std::string& path);
+
+// Parses CSV text; `file_label` starts every error ("label:line: what"). Same checks as
+// LoadInputsCsv, which calls it.
+std::vector<InputSample> ParseInputsCsv(std::string_view text, const std::string& file_label);
+
+// A value echoed into a one-line error: in single quotes, at most max_chars characters of
+// it, every byte outside printable ASCII (and ' and \) as \xNN; a longer value ends in
+// "'... (N bytes)".
+std::string QuoteForError(std::string_view value, size_t max_chars = 60);
 
 // Zero-order hold: the last sample with t_s <= t (the first sample before it starts).
 // `cursor` remembers the position between calls of a forward-running simulation.
