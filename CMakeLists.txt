@@ -10,6 +10,7 @@ endif()
 
 option(TL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TL_BENCH "Build the Google Benchmark targets" ON)
+option(TL_FUZZ "Build the libFuzzer harnesses under tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # Resolve shared-library symbols at load time (full RELRO), not lazily inside the first
@@ -18,6 +19,16 @@ add_link_options(-Wl,-z,relro,-z,now)
 if(TL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# Fuzzing: every library instrumented for libFuzzer's coverage, ASan and UBSan (a UBSan
+# report is a crash); the fuzz targets link libFuzzer itself (tests/fuzz/CMakeLists.txt).
+if(TL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TL_FUZZ=ON needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -32,6 +43,9 @@ add_subdirectory(apps/tetherland)
 
 enable_testing()
 add_subdirectory(tests)
+if(TL_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(TL_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -1,0 +1,6 @@
+description: |
+  several
+  lines
+name: >
+  folded
+  text

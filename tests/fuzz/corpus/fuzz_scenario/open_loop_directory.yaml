@@ -1,0 +1,2 @@
+open_loop:
+  inputs_csv: d

@@ -1,0 +1,39 @@
+// libFuzzer target: the scenario loader with --set overrides (harness.h, CheckScenario).
+// A contract violation prints one line and aborts, so libFuzzer saves the input.
+#include <stdlib.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "harness.h"
+
+namespace {
+std::string* g_base_dir = nullptr;  // a fresh folder with the files inputs may name
+}
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "tl_fuzz_XXXXXX").string();
+  if (::mkdtemp(tmpl.data()) == nullptr) {
+    std::perror("fuzz_scenario: mkdtemp");
+    std::abort();
+  }
+  g_base_dir = new std::string(tmpl);
+  tl::fuzz::WriteBaseDirFiles(*g_base_dir);
+  std::atexit([] {
+    std::error_code ec;
+    std::filesystem::remove_all(*g_base_dir, ec);
+  });
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string why =
+      tl::fuzz::CheckScenario({reinterpret_cast<const char*>(data), size}, *g_base_dir);
+  if (!why.empty()) {
+    std::fprintf(stderr, "==fuzz_scenario== CONTRACT VIOLATION: %s\n", why.c_str());
+    std::abort();
+  }
+  return 0;
+}
