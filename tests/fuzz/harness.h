@@ -110,9 +110,37 @@ inline void WriteBaseDirFiles(const std::filesystem::path& base_dir) {
   std::ofstream(base_dir / "u.csv", std::ios::binary) << "t,a,b,dcol,dped,F\n0,0,0,-1,0,50\n1,0,0,-1,0,50\n";
 }
 
+// "" when every sensor channel of a loaded scenario has the ticks its fields promise
+// (sensor_channel.h): a period >= 1 tick, a latency of 0..kSensorMaxLatencyTicks, dropout
+// windows with 0 <= start <= end.
+inline std::string CheckSensorTicks(const SensorSuiteParams& p) {
+  std::string why;
+  const auto check = [&](const char* name, const auto& ch) {
+    if (!why.empty()) return;
+    bool windows_ok = ch.num_dropout_windows >= 0 && ch.num_dropout_windows <= kSensorMaxDropoutWindows;
+    for (int i = 0; windows_ok && i < ch.num_dropout_windows; ++i) {
+      const TickWindow& w = ch.dropout_windows[static_cast<size_t>(i)];
+      windows_ok = w.start_tick >= 0 && w.end_tick >= w.start_tick;
+    }
+    if (ch.every_ticks < 1 || ch.latency_ticks < 0 || ch.latency_ticks > kSensorMaxLatencyTicks || !windows_ok) {
+      why = std::string("loaded sensing.") + name + " with impossible ticks (every " +
+            std::to_string(ch.every_ticks) + ", latency " + std::to_string(ch.latency_ticks) +
+            ", or a dropout window that ends before it starts)";
+    }
+  };
+  check("gnss_position", p.gnss_position), check("gnss_velocity", p.gnss_velocity);
+  check("ahrs_euler", p.ahrs_euler), check("body_rates", p.body_rates);
+  check("cable_length", p.cable_length), check("cable_angles_heli", p.cable_angles_heli);
+  check("cable_angles_deck", p.cable_angles_deck), check("ship_heading", p.ship_heading);
+  return why;
+}
+
 // The scenario loader with --set overrides: tl::LoadScenarioText(yaml, kScenarioFile,
 // base_dir, "fuzz", overrides). A loaded scenario must have whole, positive tick counts.
-inline std::string CheckScenario(std::string_view data, const std::string& base_dir) {
+// check_message false skips the checks of the error line (a fuzzing run that looks past
+// known echo defects for other failures; scripts/fuzz.sh never sets it).
+inline std::string CheckScenario(std::string_view data, const std::string& base_dir,
+                                 bool check_message = true) {
   if (NamesSystemFile(data)) return "";
   const ScenarioCase c = SplitScenarioInput(data);
   try {
@@ -122,8 +150,9 @@ inline std::string CheckScenario(std::string_view data, const std::string& base_
              std::to_string(s.llc_every) + ", hlc " + std::to_string(s.hlc_every) + ", output " +
              std::to_string(s.output_every) + ")";
     }
+    if (std::string why = CheckSensorTicks(s.sensing.sensors); !why.empty()) return why;
   } catch (const ConfigError& e) {
-    return CheckErrorLine(e.what(), {kScenarioFile, "--set"});
+    return check_message ? CheckErrorLine(e.what(), {kScenarioFile, "--set"}) : "";
   } catch (const std::exception& e) {
     return "exception " + CurrentExceptionType() + " instead of tl::ConfigError: " + Printable(e.what());
   } catch (...) {

@@ -1,0 +1,2 @@
+controller:
+  dt_llc_s: 1e300

@@ -1,0 +1,3 @@
+sensing:
+  gnss_position:
+    rate_hz: 1e-300

@@ -1,0 +1,3 @@
+sensing:
+  ahrs_euler:
+    latency_s: 1e300

@@ -1,0 +1,2 @@
+output:
+  rate_hz: 1e-300

@@ -1,0 +1,3 @@
+controller:
+  limits:
+    dcol_min: "-2\r\n  x"
