@@ -137,10 +137,7 @@ inline std::string CheckSensorTicks(const SensorSuiteParams& p) {
 
 // The scenario loader with --set overrides: tl::LoadScenarioText(yaml, kScenarioFile,
 // base_dir, "fuzz", overrides). A loaded scenario must have whole, positive tick counts.
-// check_message false skips the checks of the error line (a fuzzing run that looks past
-// known echo defects for other failures; scripts/fuzz.sh never sets it).
-inline std::string CheckScenario(std::string_view data, const std::string& base_dir,
-                                 bool check_message = true) {
+inline std::string CheckScenario(std::string_view data, const std::string& base_dir) {
   if (NamesSystemFile(data)) return "";
   const ScenarioCase c = SplitScenarioInput(data);
   try {
@@ -152,7 +149,7 @@ inline std::string CheckScenario(std::string_view data, const std::string& base_
     }
     if (std::string why = CheckSensorTicks(s.sensing.sensors); !why.empty()) return why;
   } catch (const ConfigError& e) {
-    return check_message ? CheckErrorLine(e.what(), {kScenarioFile, "--set"}) : "";
+    return CheckErrorLine(e.what(), {kScenarioFile, "--set"});
   } catch (const std::exception& e) {
     return "exception " + CurrentExceptionType() + " instead of tl::ConfigError: " + Printable(e.what());
   } catch (...) {
