@@ -37,6 +37,8 @@ for h in "${harnesses[@]}"; do
   dir=$run/$h
   mkdir -p "$dir/corpus" "$dir/artifacts" "$dir/known"
   mapfile -t known < <(known_of "$h")
+  declare -A is_known=()
+  for f in "${known[@]}"; do [[ -n "$f" ]] && is_known[$f]=1; done
 
   # Every known failure must still fail under the sanitizers: the list only shrinks.
   for f in "${known[@]}"; do
@@ -53,9 +55,10 @@ for h in "${harnesses[@]}"; do
   if [[ -d tests/fuzz/regressions/$h ]]; then
     for f in tests/fuzz/regressions/"$h"/*; do
       [[ -f $f ]] || continue
-      printf '%s\n' "${known[@]}" | grep -qxF "$(basename "$f")" || cp "$f" "$dir/corpus/regression_$(basename "$f")"
+      [[ -n ${is_known[$(basename "$f")]:-} ]] || cp "$f" "$dir/corpus/regression_$(basename "$f")"
     done
   fi
+  unset is_known
   dict=()
   [[ -f tests/fuzz/$h.dict ]] && dict=(-dict="tests/fuzz/$h.dict")
 

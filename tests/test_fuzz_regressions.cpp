@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -145,4 +146,15 @@ TEST(FuzzContract, CsvCheckPassesValidRowsAndOneLineErrors) {
   EXPECT_EQ(tl::fuzz::CheckInputsCsv("t,a,b,dcol,dped,F\n0,0,0,-1,0,50\n"), "");
   EXPECT_EQ(tl::fuzz::CheckInputsCsv(std::string("t,a,b,dcol,dped,F\n0,\n\x01\x00", 23)), "");
   EXPECT_EQ(tl::fuzz::CheckInputsCsv(std::string(5000, '\n')), "");
+}
+
+TEST(FuzzContract, SensorTickCheckRefusesImpossibleTicks) {
+  tl::SensorSuiteParams p = tl::DefaultSensorSuiteParams(0.01);
+  EXPECT_EQ(tl::fuzz::CheckSensorTicks(p), "");
+  p.cable_length.every_ticks = 0;
+  EXPECT_NE(tl::fuzz::CheckSensorTicks(p), "");
+  p = tl::DefaultSensorSuiteParams(0.01);
+  p.ahrs_euler.num_dropout_windows = 1;
+  p.ahrs_euler.dropout_windows[0] = {0, std::numeric_limits<long long>::min()};
+  EXPECT_NE(tl::fuzz::CheckSensorTicks(p), "");
 }
