@@ -81,7 +81,7 @@ TEST(ClosedLoopPaper, SameScenarioSameRows) {
   for (size_t i = 0; i < a.rows.size(); ++i) ASSERT_EQ(a.rows[i].x, b.rows[i].x) << "row " << i;
 }
 
-// The paper's HLC as written loses the attitude on this model (MODEL.md section 9): its
+// The paper's HLC as written loses the attitude on this model (docs/model.md section 9): its
 // moment model leaves out the LLC's set-point channel, so its solves miss the required
 // moment and the run stops with a reason, never a crash or a NaN.
 TEST(ClosedLoopPaperLiteral, StopsWithItsReasonAndReportsUnmetSolves) {

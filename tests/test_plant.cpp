@@ -165,7 +165,7 @@ TEST_P(PlantTrim, LlcAndHlcInputsGiveZeroDerivative) {
   const double Fh = ho.tension_N;
   ASSERT_TRUE(llc.Update(est, ref, ho.dped, Fh, cable.l_H));
   const Vec3 abc = llc.output().abc;
-  // MODEL.md section 4: dcol = -(g + F/m)/Zcol with the cable straight down; a = b = 0.
+  // docs/model.md section 3: dcol = -(g + F/m)/Zcol with the cable straight down; a = b = 0.
   // A few roundings of numbers of order 1: 1e-14.
   EXPECT_NEAR(abc[2], -(h.g_mps2 + Fh / h.m) / h.Zcol, 1e-14);
   EXPECT_NEAR(abc[0], 0.0, 1e-14);
@@ -185,10 +185,10 @@ TEST_P(PlantTrim, LlcAndHlcInputsGiveZeroDerivative) {
 INSTANTIATE_TEST_SUITE_P(Tensions, PlantTrim, ::testing::Values(50.0, 150.0));
 
 // ---------------------------------------------------------------------------------------
-// 6. Plant derivative: the equations of MODEL.md, the kinematics, cable, clamping, status.
+// 6. Plant derivative: the equations of docs/model.md, the kinematics, cable, clamping, status.
 // ---------------------------------------------------------------------------------------
 
-// An independent transcription of MODEL.md section 3 (E2, E6, E7, E11-E13), term by term,
+// An independent transcription of docs/model.md sections 3-5 (E2, E6, E7, E11-E13), term by term,
 // against PlantDerivative at random states and inputs with the default Table I values.
 TEST(Plant, DerivativeMatchesModelEquations) {
   tl::PlantParams pp;

@@ -1,4 +1,4 @@
-// Deck pose from the tether (tl/estimation/tether_geometry.h, MODEL.md E14, E15): exact
+// Deck pose from the tether (tl/estimation/tether_geometry.h, docs/model.md E14, E15): exact
 // measurements along a paper run, random poses against tl::RotationFromEuler, the two
 // pitch roots, degenerate/inconsistent geometry, and a hand-computed loop closure.
 #include <gtest/gtest.h>

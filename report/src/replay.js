@@ -1,7 +1,7 @@
 // The 3D replay: helicopter (body, tail, rotor disc, skids), tether and deck, posed from
 // one row of a run. Everything is placed in a group whose axes are NED (x north, y east,
 // z down), so poses go in exactly as the CSV has them; the group maps NED to three.js
-// (y up). Euler angles are ZYX (yaw, pitch, roll), as in MODEL.md.
+// (y up). Euler angles are ZYX (yaw, pitch, roll), as in docs/model.md.
 import {
   AmbientLight, BoxGeometry, BufferGeometry, CircleGeometry, Color, CylinderGeometry,
   DirectionalLight, DoubleSide, EdgesGeometry, Euler, Float32BufferAttribute, GridHelper, Group,

@@ -19,7 +19,7 @@ struct Sample {
   bool valid = false;
 };
 
-// The sensor set of MODEL.md section 6 (issue 4). Units: m, m/s, rad, rad/s; N is NED.
+// The sensor set of docs/model.md section 12 (issue 4). Units: m, m/s, rad, rad/s; N is NED.
 struct SensorFrame {
   Sample<3> gnss_position;      // p_NH_N (m)
   Sample<3> gnss_velocity;      // v_NH_N (m/s)

@@ -1,5 +1,5 @@
 // ZYX Euler angles (roll phi, pitch theta, yaw psi), rotation matrices and the Euler
-// kinematics of MODEL.md section 1. All angles in radians.
+// kinematics of docs/model.md section 1. All angles in radians.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 // Plain data shared by every component: the helicopter's state layout, its inputs and
-// the deck's pose and motion. Frames and units as in MODEL.md (N inertial NED, H body,
+// the deck's pose and motion. Frames and units as in docs/model.md (N inertial NED, H body,
 // S deck; metres, seconds, radians, newtons).
 #pragma once
 
@@ -24,7 +24,7 @@ inline auto Euler(const StateVec& s) { return s.segment<3>(idx::kEuler); }
 inline auto VelH(const StateVec& s) { return s.segment<3>(idx::kVel); }
 inline auto RateH(const StateVec& s) { return s.segment<3>(idx::kRate); }
 
-// The plant's five inputs (MODEL.md section 2): flapping a, b (rad), main and tail
+// The plant's five inputs (docs/model.md section 2): flapping a, b (rad), main and tail
 // collective dcol, dped (Table I units), cable tension command (N, >= 0 physically).
 struct Inputs {
   double a = 0.0;

@@ -307,7 +307,7 @@ void ReadSensing(YamlSection sec, YamlSection est, const YamlSection& sim, Scena
   }
 }
 
-// Table I by name, with the unit of each value and what it is (MODEL.md section 4).
+// Table I by name, with the unit of each value and what it is (docs/model.md section 3).
 struct HeliKey {
   const char* name;
   const char* unit;

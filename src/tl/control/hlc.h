@@ -2,7 +2,7 @@
 // set-points x_d, y_d, the tension F and the pedal dped so that the moment the LLC will
 // produce equals the moment of the attitude law (E19, E20).
 //
-// Two formulations (MODEL.md section 9):
+// Two formulations (docs/model.md section 9):
 //  - kPaper: E18-E22 as written. The moment model assumes the fast loop has settled
 //    (x = x_d, x_dot = y_dot = 0, v1 = v2 = 0, z = z_d), so x_d, y_d act only through
 //    the cable direction at (x_d, y_d, z_d): a nonlinear solve.

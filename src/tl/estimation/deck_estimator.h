@@ -1,4 +1,4 @@
-// Deck-state estimator (issue 4, MODEL.md section 6): from measured deck pose samples
+// Deck-state estimator (issue 4, docs/model.md section 13): from measured deck pose samples
 // (E14 position, E15 roll/pitch, the ship's heading) it produces what the controller needs
 // -- position, attitude, their rates and accelerations -- at any tick, predicting through
 // gaps and latency. No plant/ dependency: it sees measurements only.

@@ -1,6 +1,6 @@
 // The autopilot's navigation: from one tick's sensor samples (SensorFrame) to what the
 // controller reads -- the helicopter estimate, the deck state and the cable measurement
-// (issue 4, MODEL.md section 6). It chains the helicopter filter (HeliEstimator), the
+// (issue 4, docs/model.md section 13). It chains the helicopter filter (HeliEstimator), the
 // tether geometry (E14 position, E15 roll/pitch, tether_geometry.h) and the deck filter
 // (DeckEstimator). Late samples are solved with the helicopter estimate of the tick they
 // were measured at, kept in a ring buffer, so every latency is compensated.

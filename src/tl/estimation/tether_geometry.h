@@ -1,6 +1,6 @@
-// The deck pose recovered from the tether measurements (MODEL.md section 6, E14, E15).
+// The deck pose recovered from the tether measurements (docs/model.md section 13, E14, E15).
 // Pure functions: no allocation, no exceptions, no plant/ dependency. Frames as in
-// MODEL.md section 1 (N inertial NED, H helicopter body, S deck); metres and radians.
+// docs/model.md section 1 (N inertial NED, H helicopter body, S deck); metres and radians.
 // Cable angles follow E12: l_hat(alpha, beta) = [cos a cos b, cos a sin b, sin a], and
 // both ends report the direction helicopter -> deck in their own frame.
 #pragma once

@@ -1,4 +1,4 @@
-// The identified force and moment model of the paper (MODEL.md sections 3-4), as pure
+// The identified force and moment model of the paper (docs/model.md section 3), as pure
 // functions of parameters, body velocities, rates and inputs. The plant integrates it as
 // the truth; the controller inverts its own copy of it. Neither owns the other.
 #pragma once
@@ -11,7 +11,7 @@
 namespace tl {
 
 // Table I of the seed paper in SI units, plus the cable attachment point and gravity.
-// Force derivatives are per unit mass (MODEL.md [decision] mass scaling); moment
+// Force derivatives are per unit mass (docs/model.md section 3, decision D 2 mass scaling); moment
 // derivatives are per unit inertia.
 struct HelicopterParams {
   double m = 69, Ixx = 5.98, Iyy = 9.99, Izz = 10;
@@ -60,7 +60,7 @@ struct Wrench {
 Wrench BodyWrench(const HelicopterParams& p, const Mat3& R_NH, const Vec3& v_H,
                   const Vec3& w_H, double r_fb, const Inputs& u, const Vec3& l_H);
 
-// The yaw damper's first-order law r_fb_dot = Kr r + Krfb r_fb ([decision] MODEL.md 2).
+// The yaw damper's first-order law r_fb_dot = Kr r + Krfb r_fb ([decision] D 1, docs/model.md section 17).
 inline double YawDamperRate(const HelicopterParams& p, double r, double r_fb) {
   return p.Kr * r + p.Krfb * r_fb;
 }

@@ -1,4 +1,4 @@
-// The paper's plant (MODEL.md sections 2-3): the 13-state rigid-body helicopter with the
+// The paper's plant (docs/model.md sections 2-5): the 13-state rigid-body helicopter with the
 // identified force/moment model and a straight, taut tether to the deck anchor.
 // Pure functions over (params, state, input, deck motion); no allocation, no throw.
 #pragma once

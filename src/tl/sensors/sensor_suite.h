@@ -1,4 +1,4 @@
-// The project's sensor set (MODEL.md section 6, issue 4) as SensorChannel parameters, with
+// The project's sensor set (docs/model.md section 12, issue 4) as SensorChannel parameters, with
 // defaults for the hardware class. Every default is a class-typical datasheet figure, not
 // one vendor's guarantee; the comments in sensor_suite.cpp give the source of each.
 #pragma once
@@ -23,7 +23,7 @@ enum SensorChannelId : std::uint64_t {
   kChanShipHeading = 8,
 };
 
-// One channel per measured quantity; units as in MODEL.md.
+// One channel per measured quantity; units as in docs/model.md.
 struct SensorSuiteParams {
   SensorChannelParams<3> gnss_position;      // p_NH_N (m), N/E/D
   SensorChannelParams<3> gnss_velocity;      // v_NH_N (m/s)

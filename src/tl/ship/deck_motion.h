@@ -1,4 +1,4 @@
-// Deck motion models (MODEL.md section 5): the pose of the deck frame S, with exact
+// Deck motion models (docs/model.md section 6): the pose of the deck frame S, with exact
 // rates and accelerations, as a pure function of time.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Run outputs: trajectory.csv rows (SI units, radians, frames of MODEL.md) and
+// Run outputs: trajectory.csv rows (SI units, radians, frames of docs/model.md) and
 // summary.json. Files are written under a temporary name and renamed into place when
 // complete, so a run cut off never leaves a file that looks finished.
 #pragma once
