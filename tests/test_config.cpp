@@ -744,7 +744,7 @@ TEST(Hardening, MalformedOrAmbiguousYamlIsRefused) {
   ExpectBad("name: \"abc\nsim:\n  duration_s: 1\n", 1, "", "never closed");
   ExpectBad("sim:\n  duration_s: 2\ndescription: 'it is\n", 3, "", "never closed");
   // One document only.
-  ExpectBad("sim:\n  duration_s: 2\n---\nsim:\n  duration_s: 3\n", 0, "", "second YAML document");
+  ExpectBad("sim:\n  duration_s: 2\n---\nsim:\n  duration_s: 3\n", 3, "", "second YAML document");
   // Nesting deep enough to exhaust a recursive parser.
   ExpectBad("a: " + std::string(100000, '['), 0, "", "nested too deeply");
   // A document end marker alone is fine.
@@ -755,7 +755,13 @@ TEST(Hardening, MalformedOrAmbiguousYamlIsRefused) {
   EXPECT_TRUE(Contains(SetError({"sim.duration_s='1'"}), "expected a number"));
   EXPECT_TRUE(Contains(SetError({"sim.duration_s=!!str 1"}), "expected a number"));
   EXPECT_TRUE(Contains(SetError({"sim.duration_s=\"1"}), "never closed"));
-  EXPECT_TRUE(Contains(SetError({"sim.duration_s=1\n---\n2"}), "more than one YAML document"));
+  EXPECT_TRUE(Contains(SetError({"sim.duration_s=1\n---\n2"}), "a second YAML document"));
+  // yaml-cpp's LoadAll loops forever on a stray ',' at the top; one document is read.
+  EXPECT_TRUE(Contains(SetError({"controller.model.Ncol=, dT_L = 0.02 s"}), "reads as nothing"));
+  ExpectBad(", a\nsim:\n  duration_s: 1\n", 0, "", "reads as nothing");
+  ExpectBad("sim:\n  duration_s: 2\n...\nsim: 3\n", 4, "", "second YAML document");
+  EXPECT_NO_THROW(tl::LoadScenarioText("%YAML 1.2\n---\nsim:\n  duration_s: 2\n...\n# end\n", kFile, "", "t"));
+  EXPECT_NO_THROW(tl::LoadScenarioText("~\n", kFile, "", "t"));
   EXPECT_TRUE(Contains(SetError({"sensing.ideal='true'"}), "expected true or false"));
   // Explicit numeric tags are numbers.
   EXPECT_DOUBLE_EQ(tl::LoadScenarioText("sim:\n  duration_s: !!float 2\n", kFile, "", "t").sim.duration_s, 2.0);

@@ -525,6 +525,83 @@ void CheckControllerModel(const YamlSection& top, const YAML::Node& root, const 
   }
 }
 
+// The layout of a YAML text by its lines: where a second document starts (a "---" after
+// content, or content after "..."), where the first one ends, and whether it has content
+// other than comments and markers. yaml-cpp's LoadAll loops forever on some inputs (a
+// stray ',' at the top), so one document is read with Load and the rest is found here.
+struct DocumentLines {
+  int second_doc_line = -1;      // 0-based line of a second document, or -1
+  size_t first_end = std::string::npos;  // offset of the "..." line ending the first
+  bool content = false;
+  std::string only_scalar;       // the content when it is a single line
+};
+
+DocumentLines ScanDocumentLines(const std::string& text) {
+  DocumentLines d;
+  bool ended = false;
+  int n_content = 0;
+  size_t start = 0;
+  for (int line = 0; start <= text.size(); ++line) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(start, end - start);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    const auto marker = [&](const char* m) {
+      return l.starts_with(m) && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    };
+    const size_t first = l.find_first_not_of(" \t");
+    const bool blank = first == std::string::npos || l[first] == '#';
+    if (marker("---")) {
+      if (d.content || ended) {
+        d.second_doc_line = line;
+        return d;
+      }
+      // "--- value" starts the document with content on the marker's line.
+      const std::string rest = l.substr(3);
+      const size_t r = rest.find_first_not_of(" \t");
+      if (r != std::string::npos && rest[r] != '#') d.content = true, ++n_content, d.only_scalar = rest.substr(r);
+    } else if (marker("...")) {
+      if (!ended) d.first_end = start;
+      ended = true;
+    } else if (!blank && !(l[0] == '%' && !d.content)) {
+      if (ended) {
+        d.second_doc_line = line;
+        return d;
+      }
+      d.content = true;
+      if (++n_content == 1) d.only_scalar = l.substr(first);
+    }
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  if (n_content != 1) d.only_scalar.clear();
+  return d;
+}
+
+// One YAML document from text (a scenario file, or a --set value when !file); `where`
+// prefixes errors, with the line for a file.
+YAML::Node LoadOneDocument(const std::string& text, const std::string& where, bool file = true) {
+  const auto at = [&](int line) { return file ? where + ":" + std::to_string(line + 1) : where; };
+  const DocumentLines d = ScanDocumentLines(text);
+  if (d.second_doc_line >= 0) {
+    throw ConfigError(at(d.second_doc_line) + ": a second YAML document (after '---' or '...'): one document only");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ConfigError(at(e.mark.line) + ": malformed YAML: nested too deeply");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(at(e.mark.line) + ": malformed YAML: " + Quoted(e.msg, 120));
+  }
+  // Content that reads as nothing (yaml-cpp skips a stray ',' and all after it).
+  const std::string& v = d.only_scalar;
+  if (root.IsNull() && d.content && !(v == "~" || v == "null" || v == "Null" || v == "NULL")) {
+    throw ConfigError(where + ": malformed YAML: the text reads as nothing (a stray ',' or similar)");
+  }
+  return root;
+}
+
 // A copy of n without source marks (an override has no line in the scenario file),
 // keeping the tags, so --set types its values as the file does.
 YAML::Node WithoutMarks(const YAML::Node& n) {
@@ -559,9 +636,7 @@ void ApplyOverride(YAML::Node root, const std::string& kv, YamlContext* ctx) {
       const size_t last = text.find_last_not_of(" \t");
       if (last == q || text[last] != text[q]) throw ConfigError(arg + ": malformed value: a quote that is never closed");
     }
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) throw ConfigError(arg + ": malformed value: more than one YAML document");
-    value = WithoutMarks(docs.empty() ? YAML::Node() : docs[0]);
+    value = WithoutMarks(LoadOneDocument(text, arg + ": malformed value", false));
   } catch (const YAML::Exception& e) {
     throw ConfigError(arg + ": malformed value: " + Quoted(e.msg, 120));
   }
@@ -600,36 +675,21 @@ int SentinelLine(const YAML::Node& n) {
 
 // The text as one well-formed YAML document.
 YAML::Node ParseDocument(const std::string& yaml, const std::string& file) {
-  const std::string& where = file;
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(yaml);
-  } catch (const YAML::DeepRecursion& e) {
-    throw ConfigError(where + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: nested too deeply");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(where + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + Quoted(e.msg, 120));
-  }
-  if (docs.size() > 1) {
-    const int line = docs[1].Mark().line;
-    throw ConfigError(where + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
-                      ": a second YAML document (after '---'): a scenario file is one document");
-  }
-  const YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
-  if (!root.IsMap() && !root.IsNull()) return root;  // YamlSection refuses it
+  const YAML::Node root = LoadOneDocument(yaml, file);
+  if (!root.IsMap()) return root;  // empty, or refused by YamlSection
   // A quoted string left open runs to the end of the file: the sentinel appended after
-  // the text is then inside it, not a key of its own.
+  // the text (before a "..." that ends it) is then inside it, not a key of its own.
+  const size_t end = ScanDocumentLines(yaml).first_end;
   bool complete = false;
   int line = -1;
   try {
-    const std::vector<YAML::Node> probe = YAML::LoadAll(yaml + "\n" + kSentinel + ": 0\n");
-    for (const YAML::Node& d : probe) {
-      if (d.IsMap() && d[kSentinel]) complete = true;
-      if (line < 0) line = SentinelLine(d);
-    }
+    const YAML::Node probe = YAML::Load(yaml.substr(0, end) + "\n" + kSentinel + ": 0\n");
+    complete = probe.IsMap() && probe[kSentinel];
+    line = SentinelLine(probe);
   } catch (const YAML::Exception&) {
   }
   if (!complete) {
-    throw ConfigError(where + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
+    throw ConfigError(file + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
                       ": malformed YAML: a quoted string or block that is never closed runs to the end of the file");
   }
   return root;

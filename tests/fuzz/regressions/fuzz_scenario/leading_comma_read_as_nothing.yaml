@@ -1,0 +1,3 @@
+, a
+sim:
+  duration_s: 1
