@@ -717,6 +717,16 @@ TEST(Hardening, InvalidUtf8IsRefusedInStringsAndEscapedInThePath) {
   EXPECT_TRUE(tl::IsValidUtf8(s.name)) << s.name;
   EXPECT_TRUE(tl::IsValidUtf8(s.source)) << s.source;
   EXPECT_TRUE(Contains(s.name, "\\xFF")) << s.name;
+  // A newline or escape byte in the path is escaped; UTF-8 beyond ASCII is kept.
+  const std::string odd = dir.Write("caf\xc3\xa9\n\x1b.yaml", "sim:\n  duration_s: -1\n");
+  try {
+    tl::LoadScenario(odd);
+    ADD_FAILURE() << "loaded";
+  } catch (const tl::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find_first_of("\n\x1b"), std::string::npos) << m;
+    EXPECT_TRUE(Contains(m, "caf\xc3\xa9\\x0A\\x1B.yaml")) << m;
+  }
   EXPECT_TRUE(tl::IsValidUtf8("plain \xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81"));
   for (const char* bad : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x82", "\x80"}) {
     EXPECT_FALSE(tl::IsValidUtf8(bad)) << tl::Quoted(bad);

@@ -7,6 +7,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -818,9 +819,21 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
   return s;
 }
 
-// The file's name as text that is safe in messages and JSON (invalid UTF-8 escaped).
+// A file's name as text that is safe in messages and JSON: control bytes escaped (\xNN),
+// and every byte past ASCII too when it is not valid UTF-8.
 std::string SafeName(const std::string& s) {
-  return IsValidUtf8(s) ? s : Quoted(s, 1000).substr(1, Quoted(s, 1000).size() - 2);
+  if (!IsValidUtf8(s)) return Quoted(s, 4096).substr(1, Quoted(s, 4096).size() - 2);
+  std::string out;
+  for (unsigned char c : s) {
+    if (c < 0x20 || c == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
 }
 
 }  // namespace

@@ -182,7 +182,8 @@ std::string YamlSection::Where(const YAML::Node& at, const std::string& key) con
   for (const auto& [k, arg] : ctx_->overrides) {
     if (key == k || key.starts_with(k + ".") || key.starts_with(k + "[")) return "--set " + Quoted(arg, 80);
   }
-  std::string where = ctx_->file.empty() ? "<scenario>" : Escaped(ctx_->file, 200);
+  // The file's name is made printable once, by the loader.
+  std::string where = ctx_->file.empty() ? "<scenario>" : ctx_->file;
   if (at && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
   return where;
 }

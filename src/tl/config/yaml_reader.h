@@ -61,7 +61,7 @@ using KeyCatalog = std::vector<KeyInfo>;
 // What one load shares across its sections: the file's name for errors, the --set
 // overrides by dotted key, the catalog being described (if any) and the warnings.
 struct YamlContext {
-  std::string file;
+  std::string file;  // printable: control bytes (and invalid UTF-8) escaped
   std::map<std::string, std::string> overrides;  // dotted key -> "KEY=VALUE" as given
   KeyCatalog* catalog = nullptr;   // non-null: describing (every branch is declared)
   std::vector<std::string>* warnings = nullptr;
