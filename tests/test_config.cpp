@@ -694,6 +694,9 @@ TEST(Hardening, NonScalarKeysAreRefusedNotAborted) {
   ExpectBad("sim:\n  {a: 1}: 2\n", 2, "sim", "a key must be a plain name");
   ExpectBad("~: 1\n", 1, "", "a key must be a plain name");
   ExpectBad("controller:\n  llc:\n    [kp]: 1\n", 3, "controller.llc", "a key must be a plain name");
+  // In a --set value too, named by the argument.
+  const std::string set = SetError({"sim={[a]: 1}"});
+  EXPECT_TRUE(set.starts_with("--set 'sim={[a]: 1}': a key must be a plain name")) << set;
 }
 
 TEST(Hardening, AFolderIsNotAScenario) {

@@ -605,7 +605,7 @@ YAML::Node LoadOneDocument(const std::string& text, const std::string& where, bo
 
 // A copy of n without source marks (an override has no line in the scenario file),
 // keeping the tags, so --set types its values as the file does.
-YAML::Node WithoutMarks(const YAML::Node& n) {
+YAML::Node WithoutMarks(const YAML::Node& n, const std::string& arg) {
   if (n.IsScalar()) {
     YAML::Node s(n.Scalar());
     s.SetTag(n.Tag());
@@ -613,11 +613,11 @@ YAML::Node WithoutMarks(const YAML::Node& n) {
   }
   YAML::Node out(n.Type());
   if (n.IsSequence()) {
-    for (const YAML::Node& item : n) out.push_back(WithoutMarks(item));
+    for (const YAML::Node& item : n) out.push_back(WithoutMarks(item, arg));
   } else if (n.IsMap()) {
     for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) throw ConfigError("a key must be a plain name");
-      out[kv.first.Scalar()] = WithoutMarks(kv.second);
+      if (!kv.first.IsScalar()) throw ConfigError(arg + ": a key must be a plain name");
+      out[kv.first.Scalar()] = WithoutMarks(kv.second, arg);
     }
   }
   return out;
@@ -637,7 +637,7 @@ void ApplyOverride(YAML::Node root, const std::string& kv, YamlContext* ctx) {
       const size_t last = text.find_last_not_of(" \t");
       if (last == q || text[last] != text[q]) throw ConfigError(arg + ": malformed value: a quote that is never closed");
     }
-    value = WithoutMarks(LoadOneDocument(text, arg + ": malformed value", false));
+    value = WithoutMarks(LoadOneDocument(text, arg + ": malformed value", false), arg);
   } catch (const YAML::Exception& e) {
     throw ConfigError(arg + ": malformed value: " + Quoted(e.msg, 120));
   }
