@@ -9,12 +9,12 @@ namespace tl {
 
 namespace {
 
-// Escapes s for an error line (see Quoted), without the quotes.
+// Escapes s for an error line (see Quoted), without the quotes: at most max_chars
+// characters of output (an escape counts its four), then "...".
 std::string Escaped(std::string_view s, size_t max_chars) {
   std::string out;
-  size_t shown = 0;
   for (unsigned char c : s) {
-    if (shown == max_chars) {
+    if (out.size() >= max_chars) {
       out += "...";
       break;
     }
@@ -29,7 +29,6 @@ std::string Escaped(std::string_view s, size_t max_chars) {
     } else {
       out += static_cast<char>(c);
     }
-    ++shown;
   }
   return out;
 }
@@ -342,8 +341,8 @@ void YamlSection::Finish() const {
       what += "; did you mean " + KeyPath(valid[0]) + "?";
     }
     std::string list;
-    for (size_t i = 0; i < valid.size() && i < 16; ++i) list += (i ? ", " : "") + valid[i];
-    if (valid.size() > 16) list += ", ... (" + std::to_string(valid.size() - 16) + " more)";
+    for (size_t i = 0; i < valid.size() && i < 12; ++i) list += (i ? ", " : "") + valid[i];
+    if (valid.size() > 12) list += ", ... (" + std::to_string(valid.size() - 12) + " more)";
     what += " Valid keys" + (path_.empty() ? std::string(" at the top") : " in " + path_) + ": " + list;
     Fail(kv.first, KeyPath(k), what);
   }

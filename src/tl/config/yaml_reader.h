@@ -71,7 +71,7 @@ struct YamlContext {
 };
 
 // s quoted for an error line: printable ASCII as is, other bytes as \xNN, \n as \n,
-// at most max_chars characters of it (then "...").
+// at most max_chars characters of output (then "...").
 std::string Quoted(std::string_view s, size_t max_chars = 60);
 // True when s is well-formed UTF-8.
 bool IsValidUtf8(std::string_view s);
