@@ -901,7 +901,9 @@ TEST(Keys, EveryKeyIsDeclaredOnceWithAUnitRuleAndLoads) {
       }
     }
     for (const auto& [suffix, unit] : {std::pair{"_per_s", "1/s"}, std::pair{"_per_s2", "1/s^2"}}) {
-      if (k.path.ends_with(suffix)) EXPECT_EQ(k.unit, unit) << k.path;
+      if (k.path.ends_with(suffix)) {
+        EXPECT_EQ(k.unit, unit) << k.path;
+      }
     }
     // Every key is known to the reader: setting it never says "unknown key".
     if (k.kind == "number" || k.kind == "integer" || k.kind == "true|false" || k.kind == "choice" ||

@@ -389,7 +389,8 @@ void ReadShip(YamlSection sec, DeckMotionParams* ship) {
     // In a describing pass, the keys of one component.
     const size_t n = sec.describing() ? 1 : list.size();
     for (size_t i = 0; i < n; ++i) {
-      const std::string at = ms.KeyPath(dof) + (sec.describing() ? "[]" : "[" + std::to_string(i) + "]");
+      std::string at = ms.KeyPath(dof);
+      at += sec.describing() ? std::string("[]") : std::string("[").append(std::to_string(i)).append("]");
       YamlSection term(sec.describing() ? YAML::Node() : list[i], at, &sec.context());
       SineTerm st;
       term.Number("amp", &st.amp, Range::Any(), angle ? "rad" : "m",
