@@ -10,6 +10,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${FUZZ_SECONDS:-60}
+# libFuzzer's seed: fixed by default, so that CI replays the same input sequence (up to
+# its time budget) and a found input is reproducible; FUZZ_SEED=0 draws a fresh one.
+seed=${FUZZ_SEED:-1}
 harnesses=(fuzz_scenario fuzz_inputs_csv)
 build=build-fuzz
 run=$build/fuzz-run
@@ -64,7 +67,7 @@ for h in "${harnesses[@]}"; do
 
   # The run: one process, bounded time, memory and time per input.
   rc=0
-  "$bin" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+  "$bin" -seed="$seed" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
     -artifact_prefix="$dir/artifacts/" "${dict[@]}" "$dir/corpus" >"$dir/log" 2>&1 || rc=$?
   runs=$(grep -oE 'Done [0-9]+ runs in [0-9]+ second' "$dir/log" | tail -1 | awk '{ print $2, $5 }' || true)
   if [[ $rc -eq 0 && -n $runs ]]; then
