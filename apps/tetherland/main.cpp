@@ -43,16 +43,10 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitOutput = 3;
 constexpr int kExitInternal = 4;
-
-// A message as one line: newlines and carriage returns escaped.
-std::string OneLine(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
-  return out;
-}
+constexpr const char* kReportFile = "report.html";  // what `report` writes into a run's folder
 
 int Fail(int code, const std::string& what) {
-  std::fprintf(stderr, "error: %s\n", OneLine(what).c_str());
+  std::fprintf(stderr, "error: %s\n", tl::OneLine(what).c_str());
   return code;
 }
 
@@ -92,14 +86,12 @@ std::string DefaultOutDir(const std::string& scenario_arg) {
 // starts replaces all of them, so nothing in the folder is older than its results.
 void RemoveEarlierOutputs(const fs::path& dir) {
   std::error_code ec;
-  for (const char* name : {"summary.json", "trajectory.csv", "report.html"}) fs::remove(dir / name, ec);
-  for (const char* stem : {"fig4_states", "fig5_inputs", "tracking_errors"}) {
-    for (const char* ext : {".png", ".svg", ".pdf"}) fs::remove(dir / (std::string(stem) + ext), ec);
-  }
+  for (const char* name : {"summary.json", "trajectory.csv", kReportFile}) fs::remove(dir / name, ec);
+  for (const std::string& name : tl::FigureFileNames()) fs::remove(dir / name, ec);
 }
 
 void PrintWarnings(const tl::Scenario& s) {
-  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", OneLine(w).c_str());
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", tl::OneLine(w).c_str());
 }
 
 void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string& dir) {
@@ -125,14 +117,6 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
                 m.est.deck_pos_m.rms(), m.est.dropouts, m.est.degenerate);
   }
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());
-}
-
-// Writes text to path (a temporary of the caller's); false on an I/O error.
-bool WriteFile(const std::string& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) return false;
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  return std::fclose(f) == 0 && ok;
 }
 
 int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<std::string>& sets) {
@@ -181,7 +165,7 @@ int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<
       return Fail(kExitOutput, csv.final_path() + ": write failed (is the disk full?)");
     }
     r.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!WriteFile(summary_tmp, tl::SummaryJson(s, r))) {
+    if (!tl::WriteFileContents(summary_tmp, tl::SummaryJson(s, r))) {
       discard();
       return Fail(kExitOutput, summary_path + ": write failed: " + std::strerror(errno));
     }
@@ -277,7 +261,7 @@ int Plot(const std::string& dir, const std::string& format_name) {
 int Report(const std::string& dir) {
   try {
     const std::string html = tl::ReportHtml(tl::ReportDataJson({tl::LoadRun(dir)}));
-    const std::string path = (fs::path(dir) / "report.html").string();
+    const std::string path = (fs::path(dir) / kReportFile).string();
     if (!tl::WriteFileAtomically(path, html)) return Fail(kExitOutput, path + ": cannot write");
     std::printf("wrote %s (%.2f MB)\n", path.c_str(), static_cast<double>(html.size()) / 1e6);
   } catch (const tl::AnalysisError& e) {

@@ -193,6 +193,11 @@ const char* Extension(FigureFormat f) {
   return f == FigureFormat::kPng ? "png" : f == FigureFormat::kSvg ? "svg" : "pdf";
 }
 
+// The figures' file stems, in PlanFigures' order.
+constexpr const char* kFig4Stem = "fig4_states";
+constexpr const char* kFig5Stem = "fig5_inputs";
+constexpr const char* kTrackingStem = "tracking_errors";
+
 // s cut to at most n glyphs, "…" marking a cut.
 std::string Truncated(const std::string& s, size_t n) {
   if (Glyphs(s) <= n) return s;
@@ -206,6 +211,16 @@ std::string Truncated(const std::string& s, size_t n) {
 }
 
 }  // namespace
+
+std::vector<std::string> FigureFileNames() {
+  std::vector<std::string> names;
+  for (const char* stem : {kFig4Stem, kFig5Stem, kTrackingStem}) {
+    for (FigureFormat f : {FigureFormat::kPng, FigureFormat::kSvg, FigureFormat::kPdf}) {
+      names.push_back(std::string(stem) + "." + Extension(f));
+    }
+  }
+  return names;
+}
 
 std::optional<FigureFormat> ParseFigureFormat(std::string_view name) {
   if (name == "png") return FigureFormat::kPng;
@@ -385,7 +400,7 @@ std::vector<FigurePlan> PlanFigures(const RunData& run) {
   // the estimated deck beside the true one when the run flew on measurements.
   const bool est = run.has_deck_estimate();
   FigurePlan fig4 =
-      Plan("fig4_states", Fig4Size(), "Helicopter states: helicopter solid, references dashed", 2);
+      Plan(kFig4Stem, Fig4Size(), "Helicopter states: helicopter solid, references dashed", 2);
   const char* pos_label[] = {"x (m)", "y (m)", "z (m, down)"};
   const char* pos[] = {"x", "y", "z"};
   const char* pos_d[] = {"x_d", "y_d", "z_d"};
@@ -412,7 +427,7 @@ std::vector<FigurePlan> PlanFigures(const RunData& run) {
   figures.push_back(finish(std::move(fig4)));
 
   // Fig. 5: the inputs with their limits.
-  FigurePlan fig5 = Plan("fig5_inputs", Fig5Size(),
+  FigurePlan fig5 = Plan(kFig5Stem, Fig5Size(),
                          "Inputs: flapping a, b, collective δcol, pedal δped, tension F", 1);
   const std::optional<RunLimits>& lim = run.limits;
   const auto lims = [&lim](double lo, double hi) {
@@ -437,7 +452,7 @@ std::vector<FigurePlan> PlanFigures(const RunData& run) {
   std::snprintf(settle_label, sizeof settle_label, "settle %.3g s", run.settle_s);
   const FigureMarker settle{FigureMarker::Kind::kSettle, run.settle_s, settle_label};
   FigurePlan err =
-      Plan("tracking_errors", TrackingErrorsSize(), "Tracking errors against the deck", 1);
+      Plan(kTrackingStem, TrackingErrorsSize(), "Tracking errors against the deck", 1);
   err.panels.push_back(Panel(
        "attitude error (deg)",
        {{Difference(c("phi"), c("phi_s"), kDegPerRad), C::kBlue, S::kSolid, 1.2, "φ − φs"},

@@ -16,6 +16,9 @@ namespace tl {
 // Image formats of `tetherland plot`.
 enum class FigureFormat { kPng, kSvg, kPdf };
 
+// Every file name WriteFigures can write into a folder: each figure in each format.
+std::vector<std::string> FigureFileNames();
+
 // "png", "svg" or "pdf"; nullopt otherwise.
 std::optional<FigureFormat> ParseFigureFormat(std::string_view name);
 

@@ -7,7 +7,6 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,7 +28,7 @@ namespace {
 constexpr double kMaxDurationS = 1e7;      // about 116 days of simulated time
 constexpr double kMaxWindowS = 1e9;        // dropout windows
 constexpr double kMaxRateHz = 1e6;
-constexpr double kMaxPeriodS = 1e7;        // controller periods
+constexpr double kMaxPeriodS = 1e7;        // controller periods, latencies, time constants
 // A top-level key no scenario has: if it is missing after the text, something (an
 // unclosed quote) swallowed the end of the file.
 constexpr const char* kSentinel = "tl_end_of_file_sentinel_7f3a9c";
@@ -125,32 +124,42 @@ void ReadSensor(YamlSection sec, const std::string& u, double to_si, double dt_s
   sec.Finish();
 }
 
+// The one list of the sensors: each channel of the suite in SensorChannelId order, with
+// its scenario key, the unit its keys' suffixes name, that unit in SI and what it
+// measures. f(index, key, unit, to_si, what, channel).
+template <class Suite, class F>
+void ForEachSensor(Suite& p, F&& f) {
+  f(0, "gnss_position", "m", 1.0, "the GNSS position p_NH_N", p.gnss_position);
+  f(1, "gnss_velocity", "mps", 1.0, "the GNSS velocity v_NH_N", p.gnss_velocity);
+  f(2, "ahrs_euler", "deg", kRadPerDeg, "the AHRS attitude (phi, theta, psi)", p.ahrs_euler);
+  f(3, "body_rates", "degps", kRadPerDeg, "the gyros' w_NH_H", p.body_rates);
+  f(4, "cable_length", "m", 1.0, "the winch's cable length", p.cable_length);
+  f(5, "cable_angles_heli", "deg", kRadPerDeg, "the cable angles alpha, beta at the helicopter end",
+    p.cable_angles_heli);
+  f(6, "cable_angles_deck", "deg", kRadPerDeg, "the cable angles alpha_s, beta_s at the deck end",
+    p.cable_angles_deck);
+  f(7, "ship_heading", "deg", kRadPerDeg, "the ship's heading psi_s", p.ship_heading);
+}
+constexpr int kNumSensors = 8;
+
 // The default suite at tick dt. Where the defaults' latencies exceed the delay line at a
 // tiny dt, the channels are built from their timing in seconds with latency_ticks past
 // the bound: valid only if the user sets a shorter latency (checked after the keys).
-SensorSuiteParams SensorDefaults(double dt, bool ideal, std::array<ChannelTiming, 8>* timing) {
+SensorSuiteParams SensorDefaults(double dt, bool ideal, std::array<ChannelTiming, kNumSensors>* timing) {
   constexpr double kRefTick = 0.01;  // every default rate and latency is a multiple of it
   const SensorSuiteParams ref = DefaultSensorSuiteParams(kRefTick);
-  int i = 0;
-  const auto time_of = [&](const auto& ch) {
-    (*timing)[i++] = {ch.every_ticks * kRefTick, ch.latency_ticks * kRefTick};
-  };
-  time_of(ref.gnss_position), time_of(ref.gnss_velocity), time_of(ref.ahrs_euler), time_of(ref.body_rates);
-  time_of(ref.cable_length), time_of(ref.cable_angles_heli), time_of(ref.cable_angles_deck);
-  time_of(ref.ship_heading);
+  ForEachSensor(ref, [&](int i, auto, auto, auto, auto, const auto& ch) {
+    (*timing)[i] = {ch.every_ticks * kRefTick, ch.latency_ticks * kRefTick};
+  });
   try {
     return ideal ? IdealSensorSuiteParams(dt) : DefaultSensorSuiteParams(dt);
   } catch (const std::invalid_argument&) {
     SensorSuiteParams p = ideal ? IdealSensorSuiteParams(kRefTick) : ref;
-    i = 0;
-    const auto retime = [&](auto& ch) {
-      const ChannelTiming t = (*timing)[i++];
+    ForEachSensor(p, [&](int i, auto, auto, auto, auto, auto& ch) {
       ch.tick_s = dt;
-      ch.every_ticks = std::max(1, static_cast<int>(std::lround(t.period_s / dt)));
-      ch.latency_ticks = static_cast<int>(std::lround(t.latency_s / dt));
-    };
-    retime(p.gnss_position), retime(p.gnss_velocity), retime(p.ahrs_euler), retime(p.body_rates);
-    retime(p.cable_length), retime(p.cable_angles_heli), retime(p.cable_angles_deck), retime(p.ship_heading);
+      ch.every_ticks = std::max(1, static_cast<int>(std::lround((*timing)[i].period_s / dt)));
+      ch.latency_ticks = static_cast<int>(std::lround((*timing)[i].latency_s / dt));
+    });
     return p;
   }
 }
@@ -169,42 +178,24 @@ void ReadSensing(YamlSection sec, YamlSection est, const YamlSection& sim, Scena
   sec.Number("noise_scale", &c.noise_scale, Range::Closed(0.0, 1e6), "1",
              "multiplies every sensor's sigma, bias and bias walk (not its quantization)");
   SensorSuiteParams& p = c.sensors;
-  std::array<ChannelTiming, 8> t{};
+  std::array<ChannelTiming, kNumSensors> t{};
   p = SensorDefaults(dt, c.ideal, &t);
-  ReadSensor(sec.Child("gnss_position"), "m", 1.0, dt, sim, "the GNSS position p_NH_N", t[0], &p.gnss_position);
-  ReadSensor(sec.Child("gnss_velocity"), "mps", 1.0, dt, sim, "the GNSS velocity v_NH_N", t[1], &p.gnss_velocity);
-  ReadSensor(sec.Child("ahrs_euler"), "deg", kRadPerDeg, dt, sim, "the AHRS attitude (phi, theta, psi)", t[2],
-             &p.ahrs_euler);
-  ReadSensor(sec.Child("body_rates"), "degps", kRadPerDeg, dt, sim, "the gyros' w_NH_H", t[3], &p.body_rates);
-  ReadSensor(sec.Child("cable_length"), "m", 1.0, dt, sim, "the winch's cable length", t[4], &p.cable_length);
-  ReadSensor(sec.Child("cable_angles_heli"), "deg", kRadPerDeg, dt, sim,
-             "the cable angles alpha, beta at the helicopter end", t[5], &p.cable_angles_heli);
-  ReadSensor(sec.Child("cable_angles_deck"), "deg", kRadPerDeg, dt, sim,
-             "the cable angles alpha_s, beta_s at the deck end", t[6], &p.cable_angles_deck);
-  ReadSensor(sec.Child("ship_heading"), "deg", kRadPerDeg, dt, sim, "the ship's heading psi_s", t[7],
-             &p.ship_heading);
-  const auto scale = [&](auto& ch) {
+  // Each sensor's keys, then noise_scale on its sigma, bias and bias walk.
+  ForEachSensor(p, [&](int i, const char* key, const char* u, double to_si, const char* what, auto& ch) {
+    ReadSensor(sec.Child(key), u, to_si, dt, sim, what, t[i], &ch);
     ch.sigma *= c.noise_scale;
     ch.bias *= c.noise_scale;
     ch.bias_walk_sigma_per_sqrt_s *= c.noise_scale;
-  };
-  scale(p.gnss_position), scale(p.gnss_velocity), scale(p.ahrs_euler), scale(p.body_rates);
-  scale(p.cable_length), scale(p.cable_angles_heli), scale(p.cable_angles_deck), scale(p.ship_heading);
+  });
   sec.Finish();
   // A default latency too long for the delay line at this sim.dt_s.
   if (measured) {
-    const auto check = [&](const char* name, const auto& ch, double latency_s) {
+    ForEachSensor(p, [&](int i, const char* key, auto, auto, auto, const auto& ch) {
       if (ch.latency_ticks > kSensorMaxLatencyTicks) {
-        sim.FailAtKey("dt_s", "the default sensing." + std::string(name) + ".latency_s = " +
-                                  NumberText(latency_s) + " s is more than 64 steps of it; set a shorter one");
+        sim.FailAtKey("dt_s", "the default sensing." + std::string(key) + ".latency_s = " +
+                                  NumberText(t[i].latency_s) + " s is more than 64 steps of it; set a shorter one");
       }
-    };
-    check("gnss_position", p.gnss_position, t[0].latency_s), check("gnss_velocity", p.gnss_velocity, t[1].latency_s);
-    check("ahrs_euler", p.ahrs_euler, t[2].latency_s), check("body_rates", p.body_rates, t[3].latency_s);
-    check("cable_length", p.cable_length, t[4].latency_s);
-    check("cable_angles_heli", p.cable_angles_heli, t[5].latency_s);
-    check("cable_angles_deck", p.cable_angles_deck, t[6].latency_s);
-    check("ship_heading", p.ship_heading, t[7].latency_s);
+    });
   }
 
   // The navigator: its assumed noise is the sensors' (floored: a filter needs some).
@@ -733,7 +724,8 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
 
   ReadHelicopter(top.Child("helicopter"), &s.plant.heli, "");
   ReadShip(top.Child("ship"), &s.ship);
-  ReadController(top.Child("controller"), &s);
+  const YamlSection ctrl = top.Child("controller");
+  ReadController(ctrl, &s);
   int seed = 1;
   top.Integer("seed", &seed, 0, 2147483647,
               "the run's seed: every random draw comes from generators seeded from it, one per sensor");
@@ -769,7 +761,6 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
   // Integer schedule: every period a whole number of plant steps.
   const double dt = s.sim.dt_s;
   s.steps = TicksOf(sim, "duration_s", s.sim.duration_s, dt, 1, 1000000000000LL, sim);
-  const YamlSection ctrl = top.Child("controller");
   s.llc_every = TicksOf(ctrl, "dt_llc_s", s.dt_llc_s, dt, 1, 1000000000000LL, sim);
   s.hlc_every = TicksOf(ctrl, "dt_hlc_s", s.dt_hlc_s, dt, 1, 1000000000000LL, sim);
   s.output_every = TicksOf(out, "rate_hz", 1.0 / s.output_rate_hz, dt, 1, 1000000000000LL, sim);
@@ -820,30 +811,13 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
   return s;
 }
 
-// A file's name as text that is safe in messages and JSON: control bytes escaped (\xNN),
-// and every byte past ASCII too when it is not valid UTF-8.
-std::string SafeName(const std::string& s) {
-  if (!IsValidUtf8(s)) return Quoted(s, 4096).substr(1, Quoted(s, 4096).size() - 2);
-  std::string out;
-  for (unsigned char c : s) {
-    if (c < 0x20 || c == 0x7f) {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02X", c);
-      out += hex;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
                           const std::string& base_dir, const std::string& name,
                           const std::vector<std::string>& overrides) {
   YamlContext ctx;
-  ctx.file = SafeName(file);
+  ctx.file = PrintableName(file);
   std::vector<std::string> warnings;
   ctx.warnings = &warnings;
   YAML::Node root = ParseDocument(yaml, ctx.file);
@@ -853,7 +827,7 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
     for (const std::string& kv : overrides) ApplyOverride(root, kv, &ctx);
   }
   Scenario s = ReadScenario(root, &ctx, base_dir);
-  if (s.name.empty()) s.name = SafeName(name);
+  if (s.name.empty()) s.name = PrintableName(name);
   s.source = ctx.file;
   s.warnings = std::move(warnings);
   return s;
@@ -864,7 +838,7 @@ Scenario LoadScenario(const std::string& arg, const std::vector<std::string>& ov
     if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name, overrides);
   }
   const std::filesystem::path path(arg);
-  const std::string shown = SafeName(arg);
+  const std::string shown = PrintableName(arg);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ConfigError(shown + ": is a folder, not a scenario file");

@@ -9,6 +9,13 @@ namespace tl {
 
 namespace {
 
+// Appends byte c as \xNN (upper-case hex).
+void AppendHex(unsigned char c, std::string* out) {
+  char hex[5];
+  std::snprintf(hex, sizeof hex, "\\x%02X", c);
+  *out += hex;
+}
+
 // Escapes s for an error line (see Quoted), without the quotes: at most max_chars
 // characters of output (an escape counts its four), then "...".
 std::string Escaped(std::string_view s, size_t max_chars) {
@@ -23,9 +30,7 @@ std::string Escaped(std::string_view s, size_t max_chars) {
     } else if (c == '\t') {
       out += "\\t";
     } else if (c < 0x20 || c >= 0x7f) {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02X", c);
-      out += hex;
+      AppendHex(c, &out);
     } else {
       out += static_cast<char>(c);
     }
@@ -77,6 +82,25 @@ std::string ListText(const double* v, int n) {
 }  // namespace
 
 std::string Quoted(std::string_view s, size_t max_chars) { return "'" + Escaped(s, max_chars) + "'"; }
+
+std::string PrintableName(std::string_view s) {
+  if (!IsValidUtf8(s)) return Escaped(s, 4096);
+  std::string out;
+  for (unsigned char c : s) {
+    if (c < 0x20 || c == 0x7f) {
+      AppendHex(c, &out);
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+std::string OneLine(std::string_view s) {
+  std::string out;
+  for (char c : s) out += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+  return out;
+}
 
 bool IsValidUtf8(std::string_view s) {
   size_t i = 0;
@@ -189,10 +213,7 @@ std::string YamlSection::Where(const YAML::Node& at, const std::string& key) con
 
 void YamlSection::Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
   std::string msg = Where(at, key) + ": " + (key.empty() ? "" : Escaped(key, 120) + ": ") + what;
-  // One line whatever was echoed.
-  std::string line;
-  for (char c : msg) line += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
-  throw ConfigError(line);
+  throw ConfigError(OneLine(msg));  // one line whatever was echoed
 }
 
 void YamlSection::FailAtKey(const char* key, const std::string& what) const {

@@ -73,6 +73,11 @@ struct YamlContext {
 // s quoted for an error line: printable ASCII as is, other bytes as \xNN, \n as \n,
 // at most max_chars characters of output (then "...").
 std::string Quoted(std::string_view s, size_t max_chars = 60);
+// A file's name as text safe in messages and JSON: control bytes as \xNN, and every byte
+// past ASCII too when s is not valid UTF-8 (valid UTF-8 is kept).
+std::string PrintableName(std::string_view s);
+// s with newlines and carriage returns escaped (\n, \r): one line.
+std::string OneLine(std::string_view s);
 // True when s is well-formed UTF-8.
 bool IsValidUtf8(std::string_view s);
 // A number for an error line: integers exactly, else 6 significant digits.

@@ -1,6 +1,7 @@
 #include "tl/sim/output.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -191,16 +192,22 @@ bool CsvTrajectoryWriter::Commit() {
   return Close() && std::rename(tmp_path_.c_str(), final_path_.c_str()) == 0;
 }
 
-bool WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+bool WriteFileContents(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return false;
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
+    const int err = errno;  // the write's error, not the removal's
+    std::remove(path.c_str());
+    errno = err;
     return false;
   }
-  return std::rename(tmp.c_str(), path.c_str()) == 0;
+  return true;
+}
+
+bool WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  return WriteFileContents(tmp, text) && std::rename(tmp.c_str(), path.c_str()) == 0;
 }
 
 }  // namespace tl

@@ -72,6 +72,9 @@ class CsvTrajectoryWriter : public TrajectorySink {
 // Returns the end of what was written.
 char* FormatDecimal(double v, char* buf);
 
+// Writes text to path (no rename: for a caller that commits several files together);
+// false on an I/O error, and then the file is removed.
+[[nodiscard]] bool WriteFileContents(const std::string& path, const std::string& text);
 // Writes text to path atomically (temporary file, then rename); false on error.
 [[nodiscard]] bool WriteFileAtomically(const std::string& path, const std::string& text);
 
