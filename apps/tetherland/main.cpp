@@ -7,6 +7,9 @@
 //                                           closed-loop eigenvalues about hover
 //   tetherland plot DIR [--format png|svg|pdf]  the paper's figures from a run's output
 //   tetherland report DIR                   one self-contained HTML page: 3D replay, plots
+//   tetherland sweep SPEC --db FILE [--jobs N] [--keep-trajectories DIR] [--mpi]
+//                                           a campaign into SQLite, resumable
+//   tetherland replay FILE RUN [--out DIR]  one stored run again
 // Exit status (README, "Exit status"): 0 the command was carried out (a run's outcome, ok
 // or diverged, is in summary.json); 2 bad input, one line on stderr naming the file, key
 // or line, and the output folder as it was; 3 the results could not be written (nothing
@@ -15,7 +18,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -31,6 +37,9 @@
 #include "tl/analysis/figures.h"
 #include "tl/analysis/report.h"
 #include "tl/analysis/run_data.h"
+#include "tl/campaign/campaign.h"
+#include "tl/campaign/store.h"
+#include "tl/campaign/sweep.h"
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/scenario.h"
 #include "tl/sim/linearize.h"
@@ -119,16 +128,9 @@ void PrintHuman(const tl::Scenario& s, const tl::RunResult& r, const std::string
   std::printf("  wrote %s/trajectory.csv and %s/summary.json\n", dir.c_str(), dir.c_str());
 }
 
-int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<std::string>& sets) {
-  // 1. Everything is validated before the output folder is touched.
-  if (out_dir.empty()) out_dir = DefaultOutDir(scenario_arg);
-  tl::Scenario s;
-  try {
-    s = tl::LoadScenario(scenario_arg, sets);
-  } catch (const tl::ConfigError& e) {
-    return Fail(kExitBadInput, e.what());
-  }
-  PrintWarnings(s);
+// Runs a loaded scenario and writes its results into out_dir (trajectory.csv and
+// summary.json, together or not at all).
+int RunLoaded(const tl::Scenario& s, const std::string& out_dir) {
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
     return Fail(kExitBadInput, "--out " + out_dir + ": exists and is not a folder");
@@ -187,6 +189,134 @@ int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<
     discard();
     return Fail(kExitInternal, std::string("internal error: ") + e.what());
   }
+  return 0;
+}
+
+int Run(const std::string& scenario_arg, std::string out_dir, const std::vector<std::string>& sets) {
+  // Everything is validated before the output folder is touched.
+  if (out_dir.empty()) out_dir = DefaultOutDir(scenario_arg);
+  tl::Scenario s;
+  try {
+    s = tl::LoadScenario(scenario_arg, sets);
+  } catch (const tl::ConfigError& e) {
+    return Fail(kExitBadInput, e.what());
+  }
+  PrintWarnings(s);
+  return RunLoaded(s, out_dir);
+}
+
+// SIGINT or SIGTERM during a sweep: the runs in flight finish and are stored, no new one
+// starts; a second signal ends the program at once (the database stays consistent).
+std::atomic<bool> g_sweep_stop{false};
+extern "C" void OnSweepSignal(int sig) {
+  g_sweep_stop.store(true);
+  ::signal(sig, SIG_DFL);
+}
+
+// tetherland sweep SPEC --db FILE [--jobs N] [--keep-trajectories DIR] [--mpi]
+int Sweep(const std::string& spec_path, const std::string& db, int jobs, const std::string& keep, bool mpi) {
+  std::optional<tl::MpiSession> session;
+  if (mpi) session.emplace();
+  const bool root = !session || session->rank() == 0;
+  // 1. The spec, checked whole before the database is touched (every rank loads it).
+  std::optional<tl::Campaign> campaign;
+  std::string error;
+  try {
+    if (jobs < 0) throw tl::SpecError("--jobs: " + std::to_string(jobs) + " is not a number of threads (0: every core)");
+    campaign.emplace(tl::Campaign::FromFile(spec_path));
+    std::error_code ec;
+    if (!keep.empty() && fs::exists(keep, ec) && !fs::is_directory(keep, ec)) {
+      throw tl::SpecError("--keep-trajectories " + keep + ": exists and is not a folder");
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (session && !session->AllOk(error.empty())) {
+    if (root) return Fail(kExitBadInput, error.empty() ? "another MPI rank could not load " + spec_path : error);
+    return kExitBadInput;
+  }
+  if (!error.empty()) return Fail(kExitBadInput, error);
+  const tl::Campaign& c = *campaign;
+
+  // 2. The runs, each stored as it finishes.
+  for (int sig : {SIGINT, SIGTERM}) ::signal(sig, OnSweepSignal);
+  tl::SweepOptions opt;
+  opt.jobs = jobs;
+  opt.keep_dir = keep;
+  opt.progress = root && ::isatty(STDOUT_FILENO);
+  opt.stop = &g_sweep_stop;
+  tl::SweepOutcome out;
+  try {
+    if (session) {
+      out = tl::RunSweepMpi(c, db, opt);
+      if (!root) return 0;
+    } else {
+      tl::CampaignStore store(db, c);
+      out = tl::RunSweep(c, &store, opt);
+    }
+  } catch (const tl::StoreMismatch& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const std::exception& e) {
+    return Fail(kExitOutput, e.what());
+  }
+  std::printf("sweep %s: %lld runs in %s: %lld stored now, %lld before, %lld not ok; %.3g s, %.1f runs/s\n",
+              tl::PrintableName(spec_path).c_str(), out.total, db.c_str(), out.stored, out.skipped, out.not_ok,
+              out.wall_s, out.wall_s > 0 ? static_cast<double>(out.stored) / out.wall_s : 0.0);
+  if (out.interrupted) {
+    std::printf("interrupted: %lld of %lld runs stored; the same command resumes\n", out.skipped + out.stored,
+                out.total);
+    return 128 + SIGINT;
+  }
+  return 0;
+}
+
+// tetherland replay DB RUN --out DIR: one stored run again, from its seed and values.
+int Replay(const std::string& db, long long run_index, std::string out_dir) {
+  std::optional<tl::Campaign> campaign;
+  tl::RunPlan plan;
+  tl::Scenario s;
+  try {
+    const tl::StoredCampaign stored = tl::ReadStoredCampaign(db);
+    // The spec is the stored text; a relative base resolves against the current folder.
+    campaign.emplace(stored.spec_text, db + ":campaign.spec_text", "");
+    if (campaign->spec_hash() != stored.spec_hash || campaign->base_hash() != stored.base_hash ||
+        campaign->version() != stored.version) {
+      return Fail(kExitBadInput, db + ": the campaign's base scenario " + campaign->base() +
+                                     " or the program changed since it was stored: the replay would differ");
+    }
+    if (run_index < 0 || run_index >= campaign->total_runs()) {
+      return Fail(kExitBadInput, "RUN: " + std::to_string(run_index) + " is not a run of " + db + " (0.." +
+                                     std::to_string(campaign->total_runs() - 1) + ")");
+    }
+    plan = campaign->Plan(run_index);
+    s = campaign->LoadPlan(plan);
+  } catch (const tl::SqliteError& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const std::exception& e) {
+    return Fail(kExitBadInput, e.what());
+  }
+  if (out_dir.empty()) out_dir = "out/replay-" + std::to_string(run_index);
+  std::printf("run %lld of %s: %s\n", run_index, db.c_str(), campaign->RunCommand(plan).c_str());
+  const int rc = RunLoaded(s, out_dir);
+  if (rc != 0) return rc;
+  // The replay's metrics against the stored ones, to the bit.
+  std::string status;
+  std::vector<std::pair<std::string, double>> stored;
+  if (!tl::ReadStoredRun(db, run_index, &status, &stored)) {
+    std::printf("run %lld is not stored yet: nothing to compare\n", run_index);
+    return 0;
+  }
+  const tl::RunData data = tl::LoadRun(out_dir);
+  std::map<std::string, double> now;
+  for (const auto& [k, v] : tl::FlattenSummaryMetrics(data.summary_json)) now[k] = v;
+  long long differ = 0;
+  for (const auto& [k, v] : stored) {
+    const auto it = now.find(k);
+    const double w = it == now.end() ? std::nan("") : it->second;
+    if (!(v == w || (std::isnan(v) && std::isnan(w)))) ++differ;
+  }
+  if (differ > 0) return Fail(kExitInternal, std::to_string(differ) + " metrics differ from the stored run's (a bug)");
+  std::printf("the %zu stored metrics match, to the bit\n", stored.size());
   return 0;
 }
 
@@ -307,6 +437,23 @@ int Main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand("report", "Write DIR/report.html: 3D replay, plots, metrics");
   report->add_option("dir", report_dir, "a run's output folder (trajectory.csv, summary.json)")->required();
 
+  std::string sweep_spec, sweep_db, sweep_keep;
+  int sweep_jobs = 0;
+  bool sweep_mpi = false;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a campaign: a sweep spec's runs, stored in SQLite (resumable)");
+  sweep->add_option("spec", sweep_spec, "sweep spec (YAML; docs/campaigns.md)")->required();
+  sweep->add_option("--db", sweep_db, "results database (SQLite); an existing one is resumed")->required();
+  sweep->add_option("--jobs", sweep_jobs, "worker threads (default 0: every core)");
+  sweep->add_option("--keep-trajectories", sweep_keep, "write each run's trajectory.csv and summary.json under DIR/run-NNNNNN");
+  sweep->add_flag("--mpi", sweep_mpi, "spread the runs over MPI ranks (mpirun -np K tetherland sweep ... --mpi)");
+
+  std::string replay_db, replay_out;
+  long long replay_run = 0;
+  CLI::App* replay = app.add_subcommand("replay", "Run one stored run of a campaign again, writing its outputs");
+  replay->add_option("db", replay_db, "results database of tetherland sweep")->required();
+  replay->add_option("run", replay_run, "run_index of the run")->required();
+  replay->add_option("--out", replay_out, "output folder (default: out/replay-RUN)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -338,6 +485,8 @@ int Main(int argc, char** argv) {
   if (*lin) return Linearize(lin_scenario, lin_sets);
   if (*plot) return Plot(plot_dir, plot_format);
   if (*report) return Report(report_dir);
+  if (*sweep) return Sweep(sweep_spec, sweep_db, sweep_jobs, sweep_keep, sweep_mpi);
+  if (*replay) return Replay(replay_db, replay_run, replay_out);
   return Run(scenario, out_dir, sets);
 }
 

@@ -633,19 +633,48 @@ void ApplyOverride(YAML::Node root, const std::string& kv, YamlContext* ctx) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(arg + ": malformed value: " + Quoted(e.msg, 120));
   }
+  // Walk the dotted key; a part "name[i]" is item i of an existing list (i < its size).
   YAML::Node cur = root;
   size_t start = 0;
-  for (size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
-    const std::string part = key.substr(start, dot - start);
-    if (part.empty()) throw ConfigError(arg + ": empty part in the key");
-    if (cur[part] && !cur[part].IsMap()) {
-      throw ConfigError(arg + ": " + Quoted(key.substr(0, dot), 80) + " is not a section");
+  while (true) {
+    const size_t dot = key.find('.', start);
+    const bool last = dot == std::string::npos;
+    std::string part = key.substr(start, last ? std::string::npos : dot - start);
+    const std::string upto = key.substr(0, last ? std::string::npos : dot);
+    long long index = -1;
+    if (const size_t open = part.find('['); open != std::string::npos) {
+      const std::string digits = part.substr(open + 1, part.size() - open - 2);
+      if (part.back() != ']' || digits.empty() || digits.size() > 9 ||
+          digits.find_first_not_of("0123456789") != std::string::npos) {
+        throw ConfigError(arg + ": " + Quoted(upto, 80) + ": a list item is written name[INDEX]");
+      }
+      index = std::stoll(digits);
+      part.erase(open);
     }
-    if (!cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
-    cur.reset(cur[part]);
+    if (part.empty()) throw ConfigError(arg + ": empty part in the key");
+    if (index >= 0) {
+      const YAML::Node list = cur[part];
+      if (!list || !list.IsSequence() || static_cast<long long>(list.size()) <= index) {
+        throw ConfigError(arg + ": " + Quoted(upto, 80) + ": no such list item (" + Quoted(part, 60) + " has " +
+                          std::to_string(list && list.IsSequence() ? list.size() : 0) + ")");
+      }
+      YAML::Node item = list[static_cast<size_t>(index)];
+      if (last) {
+        item = value;
+        break;
+      }
+      if (!item.IsMap()) throw ConfigError(arg + ": " + Quoted(upto, 80) + " is not a section");
+      cur.reset(item);
+    } else if (last) {
+      cur[part] = value;
+      break;
+    } else {
+      if (cur[part] && !cur[part].IsMap()) throw ConfigError(arg + ": " + Quoted(upto, 80) + " is not a section");
+      if (!cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
+      cur.reset(cur[part]);
+    }
+    start = dot + 1;
   }
-  if (start == key.size()) throw ConfigError(arg + ": empty part in the key");
-  cur[key.substr(start)] = value;
   ctx->overrides[key] = kv;
 }
 
@@ -815,9 +844,10 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
 
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
                           const std::string& base_dir, const std::string& name,
-                          const std::vector<std::string>& overrides) {
+                          const std::vector<std::string>& overrides, KeyValues* values) {
   YamlContext ctx;
   ctx.file = PrintableName(file);
+  ctx.values = values;
   std::vector<std::string> warnings;
   ctx.warnings = &warnings;
   YAML::Node root = ParseDocument(yaml, ctx.file);
@@ -833,9 +863,9 @@ Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
   return s;
 }
 
-Scenario LoadScenario(const std::string& arg, const std::vector<std::string>& overrides) {
+Scenario LoadScenario(const std::string& arg, const std::vector<std::string>& overrides, KeyValues* values) {
   for (const BuiltinScenario& b : BuiltinScenarios()) {
-    if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name, overrides);
+    if (b.name == arg) return LoadScenarioText(b.yaml, "builtin:" + b.name, "", b.name, overrides, values);
   }
   const std::filesystem::path path(arg);
   const std::string shown = PrintableName(arg);
@@ -853,7 +883,7 @@ Scenario LoadScenario(const std::string& arg, const std::vector<std::string>& ov
   std::stringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ConfigError(shown + ": cannot read the scenario file");
-  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string(), overrides);
+  return LoadScenarioText(text.str(), arg, path.parent_path().string(), path.stem().string(), overrides, values);
 }
 
 KeyCatalog DescribeScenarioKeys() {

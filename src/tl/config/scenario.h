@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -68,16 +69,22 @@ struct Scenario {
   std::vector<std::string> warnings;
 };
 
+// The value of every numeric key of a loaded scenario (defaults, inheritance and overrides
+// applied), in the key's own unit, by dotted path; list items as "key[i].field".
+using KeyValues = std::map<std::string, std::vector<double>>;
+
 // Defaults: a scenario with no keys is the paper's case (the built-in `paper`).
 // Parses YAML text; `file` names it in errors, `base_dir` resolves relative paths.
 // Each override "dotted.key=VALUE" (VALUE in YAML: 3, [0, 0, 1], paper) replaces or adds
-// that key before validation, so it is checked exactly like the file.
+// that key before validation, so it is checked exactly like the file; a part "name[i]"
+// of the key is item i of an existing list (ship.multisine.roll[0].amp=0.1).
+// values (may be null) receives every numeric key's value.
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
                           const std::string& base_dir, const std::string& name,
-                          const std::vector<std::string>& overrides = {});
+                          const std::vector<std::string>& overrides = {}, KeyValues* values = nullptr);
 // A built-in name (see BuiltinScenarios) or a path to a YAML file.
 Scenario LoadScenario(const std::string& name_or_path,
-                      const std::vector<std::string>& overrides = {});
+                      const std::vector<std::string>& overrides = {}, KeyValues* values = nullptr);
 // Every scenario key, declared by the loader itself (name, kind, unit, range, default,
 // meaning), in the order the loader reads them: `tetherland keys` and docs/keys.md.
 KeyCatalog DescribeScenarioKeys();

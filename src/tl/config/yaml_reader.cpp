@@ -236,6 +236,13 @@ void YamlSection::Declare(const char* key, std::string_view kind, std::string_vi
   }
 }
 
+void YamlSection::Record(const char* key, const double* v, int n, double to_si) const {
+  if (ctx_->values == nullptr) return;
+  std::vector<double>& out = (*ctx_->values)[KeyPath(key)];
+  out.assign(v, v + n);
+  for (double& x : out) x /= to_si;
+}
+
 double YamlSection::ToNumber(const YAML::Node& n, const YAML::Node& at, const std::string& key,
                              Range r) const {
   // Only a plain scalar (or one tagged !!int / !!float) is a number: a quoted or
@@ -257,15 +264,19 @@ void YamlSection::Number(const char* key, double* out, Range range, std::string_
                          std::string_view meaning) {
   Declare(key, "number", unit, RangeText(range), ShortNumber(*out), meaning);
   if (Has(key)) *out = ToNumber(node_[key], KeyNode(key), KeyPath(key), range);
+  Record(key, out, 1);
 }
 
 void YamlSection::Integer(const char* key, int* out, int lo, int hi, std::string_view meaning) {
   const Range r = Range::Closed(lo, hi);
   Declare(key, "integer", "1", RangeText(r), std::to_string(*out), meaning);
-  if (!Has(key)) return;
-  const double v = ToNumber(node_[key], KeyNode(key), KeyPath(key), r);
-  if (v != std::floor(v)) FailAtKey(key, "expected a whole number, got " + Describe(node_[key]));
-  *out = static_cast<int>(v);
+  if (Has(key)) {
+    const double v = ToNumber(node_[key], KeyNode(key), KeyPath(key), r);
+    if (v != std::floor(v)) FailAtKey(key, "expected a whole number, got " + Describe(node_[key]));
+    *out = static_cast<int>(v);
+  }
+  const double as_double = *out;
+  Record(key, &as_double, 1);
 }
 
 void YamlSection::Boolean(const char* key, bool* out, std::string_view meaning) {
@@ -308,10 +319,12 @@ void YamlSection::Choice(const char* key, std::string* out, std::initializer_lis
 void YamlSection::Vector3(const char* key, Vec3* out, Range range, std::string_view unit,
                           std::string_view meaning) {
   Declare(key, "3 numbers", unit, RangeText(range), ListText(out->data(), 3), meaning);
-  if (!Has(key)) return;
-  const YAML::Node n = node_[key];
-  if (!n.IsSequence() || n.size() != 3) FailAtKey(key, "expected a list of 3 numbers, got " + Describe(n));
-  for (int i = 0; i < 3; ++i) (*out)[i] = ToNumber(n[i], n[i], KeyPath(key), range);
+  if (Has(key)) {
+    const YAML::Node n = node_[key];
+    if (!n.IsSequence() || n.size() != 3) FailAtKey(key, "expected a list of 3 numbers, got " + Describe(n));
+    for (int i = 0; i < 3; ++i) (*out)[i] = ToNumber(n[i], n[i], KeyPath(key), range);
+  }
+  Record(key, out->data(), 3);
 }
 
 void YamlSection::Numbers(const char* key, double* out, int n, Range range, std::string_view unit,
@@ -320,17 +333,18 @@ void YamlSection::Numbers(const char* key, double* out, int n, Range range, std:
   for (double& v : shown) v /= to_si;
   Declare(key, n == 1 ? "number" : "number or " + std::to_string(n) + " numbers", unit, RangeText(range),
           ListText(shown.data(), n), meaning);
-  if (!Has(key)) return;
-  const YAML::Node v = node_[key];
-  if (v.IsScalar()) {
-    const double x = ToNumber(v, KeyNode(key), KeyPath(key), range);
-    for (int i = 0; i < n; ++i) out[i] = x * to_si;
-    return;
+  if (Has(key)) {
+    const YAML::Node v = node_[key];
+    if (v.IsScalar()) {
+      const double x = ToNumber(v, KeyNode(key), KeyPath(key), range);
+      for (int i = 0; i < n; ++i) out[i] = x * to_si;
+    } else if (!v.IsSequence() || static_cast<int>(v.size()) != n) {
+      FailAtKey(key, "expected a number or a list of " + std::to_string(n) + " numbers, got " + Describe(v));
+    } else {
+      for (int i = 0; i < n; ++i) out[i] = ToNumber(v[i], v[i], KeyPath(key), range) * to_si;
+    }
   }
-  if (!v.IsSequence() || static_cast<int>(v.size()) != n) {
-    FailAtKey(key, "expected a number or a list of " + std::to_string(n) + " numbers, got " + Describe(v));
-  }
-  for (int i = 0; i < n; ++i) out[i] = ToNumber(v[i], v[i], KeyPath(key), range) * to_si;
+  Record(key, out, n, to_si);
 }
 
 YAML::Node YamlSection::List(const char* key, std::string_view kind, std::string_view unit,

@@ -67,6 +67,8 @@ struct YamlContext {
   std::vector<std::string>* warnings = nullptr;
   // The dotted keys the user wrote (file or --set), for errors of derived checks.
   std::set<std::string> given;
+  // Non-null: every numeric key's value as read (or its default), in the key's unit.
+  std::map<std::string, std::vector<double>>* values = nullptr;
   bool describing() const { return catalog != nullptr; }
 };
 
@@ -133,6 +135,8 @@ class YamlSection {
  private:
   void Declare(const char* key, std::string_view kind, std::string_view unit, std::string range,
                std::string fallback, std::string_view meaning);
+  // Records the value of a numeric key (n numbers, each divided by to_si) when asked.
+  void Record(const char* key, const double* v, int n, double to_si = 1.0) const;
   YAML::Node node_;
   std::string path_;
   YamlContext* ctx_;

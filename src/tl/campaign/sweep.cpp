@@ -1,0 +1,158 @@
+#include "tl/campaign/sweep.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tl {
+namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Runs a plan, keeping its trajectory and summary under keep_dir when asked.
+RunRecord ExecuteKeeping(const Campaign& c, const RunPlan& plan, const std::string& keep_dir) {
+  if (keep_dir.empty()) return c.Execute(plan);
+  char name[32];
+  std::snprintf(name, sizeof name, "run-%06lld", plan.run_index);
+  const std::string dir = (std::filesystem::path(keep_dir) / name).string();
+  std::filesystem::create_directories(dir);
+  CsvTrajectoryWriter csv(dir);
+  RunRecord r = c.Execute(plan, &csv);
+  if (!csv.Commit()) throw std::runtime_error(csv.final_path() + ": write failed (is the disk full?)");
+  if (!r.summary_json.empty() && !WriteFileAtomically(dir + "/summary.json", r.summary_json)) {
+    throw std::runtime_error(dir + "/summary.json: write failed");
+  }
+  return r;
+}
+
+}  // namespace
+
+ProgressLine::ProgressLine(bool enabled, long long total, long long skipped)
+    : enabled_(enabled), total_(total), skipped_(skipped), start_s_(Now()) {}
+
+void ProgressLine::Update(long long done, long long not_ok, bool final) {
+  if (!enabled_) return;
+  const double t = Now();
+  if (!final && t - last_s_ < 0.25) return;  // at most four redraws a second
+  last_s_ = t;
+  const double rate = t > start_s_ ? static_cast<double>(done) / (t - start_s_) : 0.0;
+  const long long left = total_ - skipped_ - done;
+  const long long eta = rate > 0 ? static_cast<long long>(static_cast<double>(left) / rate + 0.5) : 0;
+  std::printf("\r%lld/%lld runs  %.1f runs/s  ETA %lld:%02lld  %lld not ok   ", skipped_ + done, total_, rate,
+              eta / 60, eta % 60, not_ok);
+  if (final) std::printf("\n");
+  std::fflush(stdout);
+}
+
+std::string RecordToWire(const RunRecord& r) {
+  return nlohmann::json{{"run_index", r.run_index}, {"status", r.status}, {"reason", r.reason},
+                        {"summary", r.summary_json}}
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+RunRecord RecordFromWire(const Campaign& c, const std::string& wire) {
+  const nlohmann::json j = nlohmann::json::parse(wire);
+  const RunPlan plan = c.Plan(j.at("run_index").get<long long>());
+  RunRecord r;
+  r.run_index = plan.run_index;
+  r.seed = plan.seed;
+  r.values = plan.values;
+  r.status = j.at("status").get<std::string>();
+  r.reason = j.at("reason").get<std::string>();
+  r.summary_json = j.at("summary").get<std::string>();
+  if (!r.summary_json.empty()) r.metrics = FlattenSummaryMetrics(r.summary_json);
+  return r;
+}
+
+SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOptions& opt) {
+  SweepOutcome out;
+  out.total = c.total_runs();
+  const std::set<long long> done = store->Done();
+  std::vector<long long> todo;
+  for (long long i = 0; i < c.total_runs(); ++i) {
+    if (!done.count(i)) todo.push_back(i);
+  }
+  out.skipped = out.total - static_cast<long long>(todo.size());
+  const int jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+  out.workers = std::min<int>(jobs, std::max<int>(1, static_cast<int>(todo.size())));
+  const double t0 = Now();
+
+  // Workers take the next index, run it, and queue the record for the writer (this thread).
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<RunRecord> finished;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::string failure;
+  int running = out.workers;
+  double run_s = 0.0;
+  const auto stopping = [&] { return failed.load() || (opt.stop && opt.stop->load()); };
+  std::vector<std::thread> threads;
+  for (int w = 0; w < out.workers; ++w) {
+    threads.emplace_back([&] {
+      double busy = 0.0;
+      while (!stopping()) {
+        const size_t k = next.fetch_add(1);
+        if (k >= todo.size()) break;
+        const double s = Now();
+        try {
+          RunRecord r = ExecuteKeeping(c, c.Plan(todo[k]), opt.keep_dir);
+          busy += Now() - s;
+          std::lock_guard<std::mutex> lock(mu);
+          finished.push_back(std::move(r));
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(mu);
+          if (!failed.exchange(true)) failure = e.what();
+        }
+        cv.notify_one();
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      run_s += busy;
+      --running;
+      cv.notify_one();
+    });
+  }
+
+  // The writer: one transaction per finished run, as it arrives.
+  ProgressLine progress(opt.progress, out.total, out.skipped);
+  std::string store_error;
+  while (true) {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.wait_for(lock, std::chrono::milliseconds(250), [&] { return !finished.empty() || running == 0; });
+    if (finished.empty() && running == 0) break;
+    std::deque<RunRecord> batch;
+    batch.swap(finished);
+    lock.unlock();
+    for (const RunRecord& r : batch) {
+      if (!store_error.empty()) break;
+      try {
+        store->Insert(r);
+        ++out.stored;
+        if (r.status != "ok") ++out.not_ok;
+      } catch (const std::exception& e) {
+        store_error = e.what();
+        failed = true;
+      }
+    }
+    progress.Update(out.stored, out.not_ok);
+  }
+  for (std::thread& t : threads) t.join();
+  progress.Update(out.stored, out.not_ok, true);
+  out.wall_s = Now() - t0;
+  out.run_s = run_s;
+  out.interrupted = opt.stop && opt.stop->load() && out.skipped + out.stored < out.total;
+  if (!store_error.empty()) throw std::runtime_error(store_error);
+  if (!failure.empty()) throw std::runtime_error(failure);
+  return out;
+}
+
+}  // namespace tl

@@ -1,0 +1,77 @@
+// Running a campaign: the runs not yet stored, on worker threads (each with its own
+// simulator and scenario; nothing mutable is shared) or over MPI ranks, each finished run
+// committed by one writer as it arrives. Results never depend on scheduling: run i is
+// made from (campaign seed, i) alone.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "tl/campaign/campaign.h"
+#include "tl/campaign/store.h"
+
+namespace tl {
+
+struct SweepOptions {
+  int jobs = 0;              // worker threads; 0: every core
+  std::string keep_dir;      // non-empty: DIR/run-NNNNNN/{trajectory.csv, summary.json}
+  bool progress = false;     // a progress line on stdout, redrawn in place (a terminal)
+  std::atomic<bool>* stop = nullptr;  // when set (SIGINT): finish the runs in flight, return
+};
+
+// What a sweep did: runs stored now, skipped (stored before), not ok (status other than
+// ok), the wall time and the time spent inside runs (summed over workers).
+struct SweepOutcome {
+  long long total = 0, skipped = 0, stored = 0, not_ok = 0;
+  bool interrupted = false;
+  double wall_s = 0.0, run_s = 0.0;
+  int workers = 0;
+  // Share of the workers' time spent outside runs (dispatch, storage, waiting).
+  double overhead() const {
+    return wall_s > 0 && workers > 0 ? 1.0 - run_s / (wall_s * workers) : 0.0;
+  }
+};
+
+// Runs the campaign's missing runs on opt.jobs threads, storing each. Throws
+// std::runtime_error for a failure to store or to keep a trajectory (the runs stored
+// before stay stored).
+SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOptions& opt);
+
+// The same over MPI (call between MPI_Init and MPI_Finalize): rank 0 owns the database
+// at db_path and hands out run indices; the other ranks simulate and send results back.
+// With one rank, rank 0 runs them itself on threads. Returns the outcome on rank 0.
+SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const SweepOptions& opt);
+
+// MPI_Init and MPI_Finalize around an MPI sweep (the program is otherwise MPI-free).
+class MpiSession {
+ public:
+  MpiSession();
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  // True on every rank when ok is true on every rank (a collective call).
+  bool AllOk(bool ok) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+// The progress line: "123/2000 runs  85.2 runs/s  ETA 0:22  3 not ok".
+class ProgressLine {
+ public:
+  ProgressLine(bool enabled, long long total, long long skipped);
+  void Update(long long done, long long not_ok, bool final = false);
+
+ private:
+  bool enabled_;
+  long long total_, skipped_;
+  double start_s_, last_s_ = -1.0;
+};
+
+// A finished run's record made again from its summary (what an MPI worker sends).
+RunRecord RecordFromWire(const Campaign& c, const std::string& wire);
+std::string RecordToWire(const RunRecord& r);
+
+}  // namespace tl
