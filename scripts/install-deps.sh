@@ -4,8 +4,10 @@
 # The figures: PLplot's C++ API with its cairo drivers (png, svg, pdf) and a font. The
 # report: Node.js and npm (build time: npm ci, esbuild) and Chromium (browser tests).
 # Fuzzing (scripts/fuzz.sh): clang 14 and its compiler-rt (libFuzzer, ASan, UBSan).
+# Campaigns (tetherland sweep): SQLite, and Open MPI (mpirun) for --mpi.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+      libsqlite3-dev libopenmpi-dev openmpi-bin
       libgtest-dev libbenchmark-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core
       libpng-dev chromium clang-14 libclang-rt-14-dev)
 # Node.js and npm only when missing: a Node.js from another source brings its own npm,
