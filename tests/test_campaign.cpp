@@ -13,6 +13,7 @@
 #include "tl/campaign/sqlite_db.h"
 #include "tl/campaign/store.h"
 #include "tl/campaign/sweep.h"
+#include "tl/sim/simulator.h"
 
 namespace tl {
 namespace {
@@ -188,7 +189,7 @@ TEST(CampaignMetrics, SummaryFlattensToNamedNumbers) {
   const std::string json =
       R"({"max_abs_att_err_deg": {"phi": 0.5, "theta": null}, "r_hc_m": [0, 0, 0.5], "status": "ok",
           "wall_time_s": 3, "real_time_factor": 9, "hlc": {"solves": 10}, "sensing": {"ideal": true}})";
-  const auto m = FlattenSummaryMetrics(json);
+  const auto m = tl::FlattenSummaryMetrics(json);
   std::map<std::string, double> by(m.begin(), m.end());
   EXPECT_EQ(by.at("max_abs_att_err_deg_phi"), 0.5);
   EXPECT_TRUE(std::isnan(by.at("max_abs_att_err_deg_theta")));

@@ -149,21 +149,6 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
-void Flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, double>>* out) {
-  if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) {
-      if (prefix.empty() && (k == "wall_time_s" || k == "real_time_factor")) continue;
-      Flatten(v, prefix.empty() ? k : prefix + "_" + k, out);
-    }
-  } else if (j.is_array()) {
-    for (size_t i = 0; i < j.size(); ++i) Flatten(j[i], prefix + "_" + std::to_string(i), out);
-  } else if (j.is_number()) {
-    out->emplace_back(prefix, j.get<double>());
-  } else if (j.is_null()) {
-    out->emplace_back(prefix, std::numeric_limits<double>::quiet_NaN());
-  }
-}
-
 std::string ReadFile(const std::string& path, const std::string& what) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw SpecError(PrintableName(path) + ": is a folder, not " + what);
@@ -175,12 +160,6 @@ std::string ReadFile(const std::string& path, const std::string& what) {
 }
 
 }  // namespace
-
-std::vector<std::pair<std::string, double>> FlattenSummaryMetrics(const std::string& summary_json) {
-  std::vector<std::pair<std::string, double>> out;
-  Flatten(nlohmann::json::parse(summary_json), "", &out);
-  return out;
-}
 
 std::string Fnv1a64Hex(const std::string& bytes) {
   char buf[17];
@@ -454,7 +433,7 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
   const auto probe = [&](const RunPlan& p) {
     try {
       const Scenario s = LoadPlan(p);
-      for (const auto& [name, v] : FlattenSummaryMetrics(SummaryJson(s, RunResult()))) {
+      for (const auto& [name, v] : SummaryMetrics(s, RunResult())) {
         if (std::find(metric_columns_.begin(), metric_columns_.end(), name) == metric_columns_.end()) {
           metric_columns_.push_back(name);
         }
@@ -614,7 +593,7 @@ RunPlan Campaign::Plan(long long run_index) const {
 
 Scenario Campaign::LoadPlan(const RunPlan& plan) const { return LoadScenario(base_path_, plan.overrides); }
 
-RunRecord Campaign::Execute(const RunPlan& plan, TrajectorySink* sink) const {
+RunRecord Campaign::Execute(const RunPlan& plan, TrajectorySink* sink, bool want_summary) const {
   RunRecord rec;
   rec.run_index = plan.run_index;
   rec.seed = plan.seed;
@@ -631,8 +610,9 @@ RunRecord Campaign::Execute(const RunPlan& plan, TrajectorySink* sink) const {
     const RunResult r = Simulate(s, sink);
     rec.status = r.ok ? "ok" : "diverged";
     rec.reason = r.reason;
-    rec.summary_json = SummaryJson(s, r);
-    rec.metrics = FlattenSummaryMetrics(rec.summary_json);
+    rec.sim_wall_s = r.wall_time_s;
+    rec.metrics = SummaryMetrics(s, r);
+    if (want_summary) rec.summary_json = SummaryJson(s, r);
   } catch (const std::exception& e) {
     rec.status = "error";
     rec.reason = std::string("internal error: ") + e.what();

@@ -64,20 +64,16 @@ struct RunPlan {
 
 // What one run gave: status "ok", "diverged", "invalid" (its scenario did not load: a
 // drawn value out of a key's range), or "error" (an internal error); the summary.json
-// text and its numeric metrics flattened ("a.b.c" -> "a_b_c"; NaN: no value).
+// numbers (SummaryMetrics) and, when asked, its summary.json text.
 struct RunRecord {
   long long run_index = 0;
   std::uint64_t seed = 0;
   std::vector<ColumnValue> values;
   std::string status, reason;
   std::vector<std::pair<std::string, double>> metrics;
-  std::string summary_json;  // empty unless the scenario loaded
+  std::string summary_json;  // empty unless asked for and the scenario loaded
+  double sim_wall_s = 0.0;   // wall time inside the simulation loop (not stored)
 };
-
-// The numeric values of a summary.json text, flattened: nested keys joined by '_', list
-// items by their index (r_hc_m_2), null as NaN; strings, booleans and the wall-clock keys
-// (wall_time_s, real_time_factor) left out. Throws std::runtime_error on malformed text.
-std::vector<std::pair<std::string, double>> FlattenSummaryMetrics(const std::string& summary_json);
 
 // 64-bit FNV-1a of bytes, as 16 hex digits (change detection, not security).
 std::string Fnv1a64Hex(const std::string& bytes);
@@ -109,8 +105,8 @@ class Campaign {
   // Run i's scenario and values (0 <= i < total_runs).
   RunPlan Plan(long long run_index) const;
   // Loads and simulates a plan; never throws (an error is a record with status "error").
-  // sink (may be null) receives the trajectory.
-  RunRecord Execute(const RunPlan& plan, TrajectorySink* sink = nullptr) const;
+  // sink (may be null) receives the trajectory; want_summary keeps the summary.json text.
+  RunRecord Execute(const RunPlan& plan, TrajectorySink* sink = nullptr, bool want_summary = false) const;
   // Loads a plan's scenario (throws ConfigError).
   Scenario LoadPlan(const RunPlan& plan) const;
   // `tetherland run` arguments that run the plan directly (for replay's message).

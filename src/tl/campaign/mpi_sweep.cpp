@@ -91,7 +91,7 @@ SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const Sw
       int tag = 0, from = 0;
       const std::string msg = ReceiveText(0, &tag, &from);
       if (tag != kWork) break;
-      const RunRecord r = c.Execute(c.Plan(std::stoll(msg)));
+      const RunRecord r = c.Execute(c.Plan(std::stoll(msg)), nullptr, true);
       SendText(RecordToWire(r), 0, kResult);
     }
     return {};
@@ -123,6 +123,7 @@ SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const Sw
       try {
         const RunRecord r = RecordFromWire(c, msg);
         store->Insert(r);
+        out.sim_s += r.sim_wall_s;
         ++out.stored;
         if (r.status != "ok") ++out.not_ok;
       } catch (const std::exception& e) {

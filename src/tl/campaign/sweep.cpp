@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tl/sim/simulator.h"
+
 namespace tl {
 namespace {
 
@@ -26,7 +28,7 @@ RunRecord ExecuteKeeping(const Campaign& c, const RunPlan& plan, const std::stri
   const std::string dir = (std::filesystem::path(keep_dir) / name).string();
   std::filesystem::create_directories(dir);
   CsvTrajectoryWriter csv(dir);
-  RunRecord r = c.Execute(plan, &csv);
+  RunRecord r = c.Execute(plan, &csv, true);
   if (!csv.Commit()) throw std::runtime_error(csv.final_path() + ": write failed (is the disk full?)");
   if (!r.summary_json.empty() && !WriteFileAtomically(dir + "/summary.json", r.summary_json)) {
     throw std::runtime_error(dir + "/summary.json: write failed");
@@ -69,7 +71,10 @@ RunRecord RecordFromWire(const Campaign& c, const std::string& wire) {
   r.status = j.at("status").get<std::string>();
   r.reason = j.at("reason").get<std::string>();
   r.summary_json = j.at("summary").get<std::string>();
-  if (!r.summary_json.empty()) r.metrics = FlattenSummaryMetrics(r.summary_json);
+  if (!r.summary_json.empty()) {
+    r.metrics = FlattenSummaryMetrics(r.summary_json);
+    r.sim_wall_s = nlohmann::json::parse(r.summary_json).value("wall_time_s", 0.0);
+  }
   return r;
 }
 
@@ -94,7 +99,7 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
   std::atomic<bool> failed{false};
   std::string failure;
   int running = out.workers;
-  double run_s = 0.0;
+  double sim_s = 0.0;
   const auto stopping = [&] { return failed.load() || (opt.stop && opt.stop->load()); };
   std::vector<std::thread> threads;
   for (int w = 0; w < out.workers; ++w) {
@@ -103,10 +108,9 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
       while (!stopping()) {
         const size_t k = next.fetch_add(1);
         if (k >= todo.size()) break;
-        const double s = Now();
         try {
           RunRecord r = ExecuteKeeping(c, c.Plan(todo[k]), opt.keep_dir);
-          busy += Now() - s;
+          busy += r.sim_wall_s;
           std::lock_guard<std::mutex> lock(mu);
           finished.push_back(std::move(r));
         } catch (const std::exception& e) {
@@ -116,7 +120,7 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
         cv.notify_one();
       }
       std::lock_guard<std::mutex> lock(mu);
-      run_s += busy;
+      sim_s += busy;
       --running;
       cv.notify_one();
     });
@@ -148,7 +152,7 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
   for (std::thread& t : threads) t.join();
   progress.Update(out.stored, out.not_ok, true);
   out.wall_s = Now() - t0;
-  out.run_s = run_s;
+  out.sim_s = sim_s;
   out.interrupted = opt.stop && opt.stop->load() && out.skipped + out.stored < out.total;
   if (!store_error.empty()) throw std::runtime_error(store_error);
   if (!failure.empty()) throw std::runtime_error(failure);

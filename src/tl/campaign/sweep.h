@@ -20,15 +20,16 @@ struct SweepOptions {
 };
 
 // What a sweep did: runs stored now, skipped (stored before), not ok (status other than
-// ok), the wall time and the time spent inside runs (summed over workers).
+// ok), the wall time, and the time the workers spent inside the simulation loops (summed).
 struct SweepOutcome {
   long long total = 0, skipped = 0, stored = 0, not_ok = 0;
   bool interrupted = false;
-  double wall_s = 0.0, run_s = 0.0;
+  double wall_s = 0.0, sim_s = 0.0;
   int workers = 0;
-  // Share of the workers' time spent outside runs (dispatch, storage, waiting).
+  // Share of the workers' wall time spent outside the simulations: loading each run's
+  // scenario, its summary and metrics, dispatch, storage and waiting.
   double overhead() const {
-    return wall_s > 0 && workers > 0 ? 1.0 - run_s / (wall_s * workers) : 0.0;
+    return wall_s > 0 && workers > 0 ? 1.0 - sim_s / (wall_s * workers) : 0.0;
   }
 };
 

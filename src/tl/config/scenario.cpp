@@ -699,6 +699,10 @@ int SentinelLine(const YAML::Node& n) {
 YAML::Node ParseDocument(const std::string& yaml, const std::string& file) {
   const YAML::Node root = LoadOneDocument(yaml, file);
   if (!root.IsMap()) return root;  // empty, or refused by YamlSection
+  // The check below depends on the text alone, and a campaign loads one base text for
+  // every run: a text that passed it last time on this thread passes again.
+  thread_local std::string last_complete;
+  if (yaml == last_complete) return root;
   // A quoted string left open runs to the end of the file: the sentinel appended after
   // the text (before a "..." that ends it) is then inside it, not a key of its own.
   const size_t end = ScanDocumentLines(yaml).first_end;
@@ -714,6 +718,7 @@ YAML::Node ParseDocument(const std::string& yaml, const std::string& file) {
     throw ConfigError(file + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
                       ": malformed YAML: a quoted string or block that is never closed runs to the end of the file");
   }
+  last_complete = yaml;
   return root;
 }
 

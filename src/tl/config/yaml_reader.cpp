@@ -170,35 +170,37 @@ YamlSection::YamlSection(const YAML::Node& node, std::string path, YamlContext* 
   }
   if (!node_.IsMap()) return;
   // Keys are plain names; yaml-cpp keeps repeated keys, a strict reader refuses them.
-  std::set<std::string> seen;
+  // The entries are kept in a vector: yaml-cpp's lookups scan the map and allocate.
   for (const auto& kv : node_) {
     if (!kv.first.IsScalar()) {
       Fail(kv.first, path_, "a key must be a plain name, got " + Describe(kv.first) + " as a key");
     }
     const std::string& k = kv.first.Scalar();
-    if (!seen.insert(k).second) {
-      const int first = KeyNode(k.c_str()).Mark().line + 1;
-      Fail(kv.first, KeyPath(k), "duplicate key (first given at line " + std::to_string(first) + ")");
+    if (const Entry* e = Find(k.c_str())) {
+      Fail(kv.first, KeyPath(k), "duplicate key (first given at line " + std::to_string(e->key.Mark().line + 1) + ")");
     }
+    entries_.push_back({k, kv.first, kv.second});
   }
+}
+
+const YamlSection::Entry* YamlSection::Find(const char* key) const {
+  for (const Entry& e : entries_) {
+    if (e.name == key) return &e;
+  }
+  return nullptr;
 }
 
 YAML::Node YamlSection::KeyNode(const char* key) const {
-  if (node_.IsMap()) {
-    for (const auto& kv : node_) {
-      if (kv.first.Scalar() == key) return kv.first;
-    }
-  }
-  return YAML::Node();
+  const Entry* e = Find(key);
+  return e ? e->key : YAML::Node();
 }
 
-bool YamlSection::Has(const char* key) const {
-  if (!node_.IsMap()) return false;
-  for (const auto& kv : node_) {
-    if (kv.first.Scalar() == key) return true;
-  }
-  return false;
+YAML::Node YamlSection::Value(const char* key) const {
+  const Entry* e = Find(key);
+  return e ? e->value : YAML::Node();
 }
+
+bool YamlSection::Has(const char* key) const { return Find(key) != nullptr; }
 
 std::string YamlSection::Where(const YAML::Node& at, const std::string& key) const {
   // A key set by --set (or inside a section set by --set) is named by that argument.
@@ -226,13 +228,15 @@ void YamlSection::Warn(const char* key, const std::string& what) const {
   ctx_->warnings->push_back(Where(key[0] == '\0' ? node_ : KeyNode(key), k) + ": " + k + ": " + what);
 }
 
-void YamlSection::Declare(const char* key, std::string_view kind, std::string_view unit,
-                          std::string range, std::string fallback, std::string_view meaning) {
+template <class Kind, class RangeFn, class FallbackFn>
+void YamlSection::Declare(const char* key, Kind kind, std::string_view unit, RangeFn range, FallbackFn fallback,
+                          std::string_view meaning) {
   known_.emplace_back(key);
   if (Has(key)) ctx_->given.insert(KeyPath(key));
+  // The texts of the catalog are made only when describing (a load reads ~250 keys).
   if (ctx_->catalog != nullptr) {
-    ctx_->catalog->push_back({KeyPath(key), std::string(kind), std::string(unit), std::move(range),
-                              std::move(fallback), std::string(meaning)});
+    ctx_->catalog->push_back({KeyPath(key), std::string(kind()), std::string(unit), std::string(range()),
+                              std::string(fallback()), std::string(meaning)});
   }
 }
 
@@ -262,17 +266,17 @@ double YamlSection::ToNumber(const YAML::Node& n, const YAML::Node& at, const st
 
 void YamlSection::Number(const char* key, double* out, Range range, std::string_view unit,
                          std::string_view meaning) {
-  Declare(key, "number", unit, RangeText(range), ShortNumber(*out), meaning);
-  if (Has(key)) *out = ToNumber(node_[key], KeyNode(key), KeyPath(key), range);
+  Declare(key, [] { return "number"; }, unit, [&] { return RangeText(range); }, [&] { return ShortNumber(*out); }, meaning);
+  if (Has(key)) *out = ToNumber(Value(key), KeyNode(key), KeyPath(key), range);
   Record(key, out, 1);
 }
 
 void YamlSection::Integer(const char* key, int* out, int lo, int hi, std::string_view meaning) {
   const Range r = Range::Closed(lo, hi);
-  Declare(key, "integer", "1", RangeText(r), std::to_string(*out), meaning);
+  Declare(key, [] { return "integer"; }, "1", [&] { return RangeText(r); }, [&] { return std::to_string(*out); }, meaning);
   if (Has(key)) {
-    const double v = ToNumber(node_[key], KeyNode(key), KeyPath(key), r);
-    if (v != std::floor(v)) FailAtKey(key, "expected a whole number, got " + Describe(node_[key]));
+    const double v = ToNumber(Value(key), KeyNode(key), KeyPath(key), r);
+    if (v != std::floor(v)) FailAtKey(key, "expected a whole number, got " + Describe(Value(key)));
     *out = static_cast<int>(v);
   }
   const double as_double = *out;
@@ -280,9 +284,10 @@ void YamlSection::Integer(const char* key, int* out, int lo, int hi, std::string
 }
 
 void YamlSection::Boolean(const char* key, bool* out, std::string_view meaning) {
-  Declare(key, "true|false", "", "true, false", *out ? "true" : "false", meaning);
+  Declare(key, [] { return "true|false"; }, "", [] { return "true, false"; }, [&] { return *out ? "true" : "false"; },
+          meaning);
   if (!Has(key)) return;
-  const YAML::Node n = node_[key];
+  const YAML::Node n = Value(key);
   if (n.IsScalar() && BoolTag(n) && (n.Scalar() == "true" || n.Scalar() == "false")) {
     *out = n.Scalar() == "true";
   } else {
@@ -291,9 +296,10 @@ void YamlSection::Boolean(const char* key, bool* out, std::string_view meaning) 
 }
 
 void YamlSection::String(const char* key, std::string* out, std::string_view meaning) {
-  Declare(key, "string", "", "text (UTF-8)", out->empty() ? "(none)" : *out, meaning);
+  Declare(key, [] { return "string"; }, "", [] { return "text (UTF-8)"; },
+          [&] { return out->empty() ? std::string("(none)") : *out; }, meaning);
   if (!Has(key)) return;
-  const YAML::Node n = node_[key];
+  const YAML::Node n = Value(key);
   if (!n.IsScalar()) FailAtKey(key, "expected a string, got " + Describe(n));
   if (!IsValidUtf8(n.Scalar())) FailAtKey(key, "not valid UTF-8: " + Quoted(n.Scalar()));
   *out = n.Scalar();
@@ -303,9 +309,9 @@ void YamlSection::Choice(const char* key, std::string* out, std::initializer_lis
                          std::string_view meaning) {
   std::string list;
   for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
-  Declare(key, "choice", "", list, *out, meaning);
+  Declare(key, [] { return "choice"; }, "", [&] { return list; }, [&] { return *out; }, meaning);
   if (!Has(key)) return;
-  const YAML::Node n = node_[key];
+  const YAML::Node n = Value(key);
   if (!n.IsScalar()) FailAtKey(key, "expected one of " + list + ", got " + Describe(n));
   for (const char* o : options) {
     if (n.Scalar() == o) {
@@ -318,9 +324,10 @@ void YamlSection::Choice(const char* key, std::string* out, std::initializer_lis
 
 void YamlSection::Vector3(const char* key, Vec3* out, Range range, std::string_view unit,
                           std::string_view meaning) {
-  Declare(key, "3 numbers", unit, RangeText(range), ListText(out->data(), 3), meaning);
+  Declare(key, [] { return "3 numbers"; }, unit, [&] { return RangeText(range); },
+          [&] { return ListText(out->data(), 3); }, meaning);
   if (Has(key)) {
-    const YAML::Node n = node_[key];
+    const YAML::Node n = Value(key);
     if (!n.IsSequence() || n.size() != 3) FailAtKey(key, "expected a list of 3 numbers, got " + Describe(n));
     for (int i = 0; i < 3; ++i) (*out)[i] = ToNumber(n[i], n[i], KeyPath(key), range);
   }
@@ -329,12 +336,16 @@ void YamlSection::Vector3(const char* key, Vec3* out, Range range, std::string_v
 
 void YamlSection::Numbers(const char* key, double* out, int n, Range range, std::string_view unit,
                           std::string_view meaning, double to_si) {
-  std::vector<double> shown(out, out + n);
-  for (double& v : shown) v /= to_si;
-  Declare(key, n == 1 ? "number" : "number or " + std::to_string(n) + " numbers", unit, RangeText(range),
-          ListText(shown.data(), n), meaning);
+  Declare(key, [&] { return n == 1 ? std::string("number") : "number or " + std::to_string(n) + " numbers"; }, unit,
+          [&] { return RangeText(range); },
+          [&] {
+            std::vector<double> shown(out, out + n);
+            for (double& v : shown) v /= to_si;
+            return ListText(shown.data(), n);
+          },
+          meaning);
   if (Has(key)) {
-    const YAML::Node v = node_[key];
+    const YAML::Node v = Value(key);
     if (v.IsScalar()) {
       const double x = ToNumber(v, KeyNode(key), KeyPath(key), range);
       for (int i = 0; i < n; ++i) out[i] = x * to_si;
@@ -349,22 +360,21 @@ void YamlSection::Numbers(const char* key, double* out, int n, Range range, std:
 
 YAML::Node YamlSection::List(const char* key, std::string_view kind, std::string_view unit,
                              std::string_view fallback, std::string_view meaning) {
-  Declare(key, kind, unit, "", std::string(fallback), meaning);
+  Declare(key, [&] { return kind; }, unit, [] { return ""; }, [&] { return fallback; }, meaning);
   if (!Has(key)) return YAML::Node();
-  const YAML::Node n = node_[key];
+  const YAML::Node n = Value(key);
   if (!n.IsSequence()) FailAtKey(key, "expected a list, got " + Describe(n));
   return n;
 }
 
 YamlSection YamlSection::Child(const char* key) {
   known_.emplace_back(key);
-  return YamlSection(Has(key) ? node_[key] : YAML::Node(), KeyPath(key), ctx_);
+  return YamlSection(Has(key) ? Value(key) : YAML::Node(), KeyPath(key), ctx_);
 }
 
 void YamlSection::Finish() const {
-  if (!node_.IsMap()) return;
-  for (const auto& kv : node_) {
-    const std::string& k = kv.first.Scalar();
+  for (const Entry& e : entries_) {
+    const std::string& k = e.name;
     if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
     // The valid keys here, the closest to what was written first.
     std::vector<std::string> valid = known_;
@@ -379,7 +389,7 @@ void YamlSection::Finish() const {
     for (size_t i = 0; i < valid.size() && i < 12; ++i) list += (i ? ", " : "") + valid[i];
     if (valid.size() > 12) list += ", ... (" + std::to_string(valid.size() - 12) + " more)";
     what += " Valid keys" + (path_.empty() ? std::string(" at the top") : " in " + path_) + ": " + list;
-    Fail(kv.first, KeyPath(k), what);
+    Fail(e.key, KeyPath(k), what);
   }
 }
 

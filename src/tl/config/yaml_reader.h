@@ -133,11 +133,22 @@ class YamlSection {
   std::string Where(const YAML::Node& at, const std::string& key) const;
 
  private:
-  void Declare(const char* key, std::string_view kind, std::string_view unit, std::string range,
-               std::string fallback, std::string_view meaning);
+  // Declares a key; kind, range and fallback are callables giving the catalog's texts,
+  // called only when describing.
+  template <class Kind, class RangeFn, class FallbackFn>
+  void Declare(const char* key, Kind kind, std::string_view unit, RangeFn range, FallbackFn fallback,
+               std::string_view meaning);
   // Records the value of a numeric key (n numbers, each divided by to_si) when asked.
   void Record(const char* key, const double* v, int n, double to_si = 1.0) const;
+  // One key of the mapping: its name, its key node (for the line) and its value.
+  struct Entry {
+    std::string name;
+    YAML::Node key, value;
+  };
+  const Entry* Find(const char* key) const;
+  YAML::Node Value(const char* key) const;  // the key's value (an empty node when absent)
   YAML::Node node_;
+  std::vector<Entry> entries_;
   std::string path_;
   YamlContext* ctx_;
   std::vector<std::string> known_;  // declared keys, in order

@@ -410,9 +410,26 @@ nlohmann::json SensingJson(const Scenario& s, const RunResult& r) {
   j["deck_freq_hz"] = f;
   return j;
 }
-}  // namespace
 
-std::string SummaryJson(const Scenario& s, const RunResult& r) {
+// Appends the numbers of j under prefix (see SummaryMetrics).
+void Flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, double>>* out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) {
+      if (prefix.empty() && (k == "wall_time_s" || k == "real_time_factor")) continue;
+      Flatten(v, prefix.empty() ? k : prefix + "_" + k, out);
+    }
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i) Flatten(j[i], prefix + "_" + std::to_string(i), out);
+  } else if (j.is_number()) {
+    // summary.json writes a non-finite number as null.
+    const double v = j.get<double>();
+    out->emplace_back(prefix, std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN());
+  } else if (j.is_null()) {
+    out->emplace_back(prefix, std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+nlohmann::json SummaryObject(const Scenario& s, const RunResult& r) {
   nlohmann::json j = WindowJson(r.settled);
   j["status"] = r.ok ? "ok" : "diverged";
   j["reason"] = r.reason;
@@ -445,8 +462,29 @@ std::string SummaryJson(const Scenario& s, const RunResult& r) {
   j["r_hc_m"] = {s.plant.heli.r_HC_H[0], s.plant.heli.r_HC_H[1], s.plant.heli.r_HC_H[2]};
   // The loader's warnings (settings with no effect), one line each.
   j["warnings"] = s.warnings;
+  return j;
+}
+}  // namespace
+
+std::string SummaryJson(const Scenario& s, const RunResult& r) {
   // Text from the user is valid UTF-8 (the loader checks it); replace, never throw.
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  return SummaryObject(s, r).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+std::vector<std::pair<std::string, double>> SummaryMetrics(const Scenario& s, const RunResult& r) {
+  std::vector<std::pair<std::string, double>> out;
+  Flatten(SummaryObject(s, r), "", &out);
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> FlattenSummaryMetrics(const std::string& summary_json) {
+  std::vector<std::pair<std::string, double>> out;
+  try {
+    Flatten(nlohmann::json::parse(summary_json), "", &out);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("summary.json: ") + e.what());
+  }
+  return out;
 }
 
 }  // namespace tl

@@ -7,6 +7,8 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tl/config/scenario.h"
 #include "tl/estimation/deck_estimator.h"
@@ -55,5 +57,14 @@ RunResult Simulate(const Scenario& s, TrajectorySink* sink);
 
 // summary.json text of a run (keys are a contract; see README).
 std::string SummaryJson(const Scenario& s, const RunResult& r);
+
+// The numbers of a run's summary.json, flattened, in its key order: nested keys joined by
+// '_' (max_abs_att_err_deg_phi), list items by their index (r_hc_m_2), null and non-finite
+// values as NaN; strings, booleans and the wall-clock keys (wall_time_s,
+// real_time_factor) left out. The same as FlattenSummaryMetrics(SummaryJson(s, r)),
+// without the text.
+std::vector<std::pair<std::string, double>> SummaryMetrics(const Scenario& s, const RunResult& r);
+// The same of a summary.json text; throws std::runtime_error when it is not JSON.
+std::vector<std::pair<std::string, double>> FlattenSummaryMetrics(const std::string& summary_json);
 
 }  // namespace tl
