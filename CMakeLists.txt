@@ -39,6 +39,7 @@ find_package(GTest REQUIRED)
 
 add_subdirectory(src/tl)
 add_subdirectory(src/tl/analysis)
+add_subdirectory(src/tl/campaign)
 add_subdirectory(apps/tetherland)
 
 enable_testing()

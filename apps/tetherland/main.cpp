@@ -31,6 +31,7 @@
 #include "tl/analysis/figures.h"
 #include "tl/analysis/report.h"
 #include "tl/analysis/run_data.h"
+#include "tl/campaign/stats.h"
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/scenario.h"
 #include "tl/sim/linearize.h"
@@ -270,6 +271,28 @@ int Report(const std::string& dir) {
   return 0;
 }
 
+// Prints the pass rates and metric percentiles of a campaign database (tl::ComputeStats),
+// as a table or CSV (the run count then goes to stderr, so stdout is CSV only), and draws
+// the pass-rate plot when asked.
+int Stats(const std::string& db, const tl::StatsOptions& options, bool csv, const std::string& plot) {
+  try {
+    if (!plot.empty()) tl::CheckStatsPlotRequest(plot, options.by.size());
+    const tl::StatsTable table = tl::ComputeStats(db, options);
+    std::FILE* info = csv ? stderr : stdout;
+    std::fprintf(info, "%s\n", tl::StatsRunCountLine(table).c_str());
+    std::fputs((csv ? tl::StatsCsv(table) : tl::StatsText(table)).c_str(), stdout);
+    if (!plot.empty()) {
+      tl::WriteStatsPlot(table, plot);
+      std::fprintf(info, "wrote %s\n", plot.c_str());
+    }
+  } catch (const tl::StatsError& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const tl::StatsOutputError& e) {
+    return Fail(kExitOutput, e.what());
+  }
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"tetherland: tethered helicopter landing on a moving deck (simulator and autopilot)"};
   app.require_subcommand(1);
@@ -307,6 +330,20 @@ int Main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand("report", "Write DIR/report.html: 3D replay, plots, metrics");
   report->add_option("dir", report_dir, "a run's output folder (trajectory.csv, summary.json)")->required();
 
+  std::string stats_db, stats_plot;
+  tl::StatsOptions stats_options;
+  bool stats_csv = false;
+  CLI::App* stats = app.add_subcommand("stats", "Pass rates and metric percentiles of a campaign database");
+  stats->add_option("results", stats_db, "a campaign's SQLite file (tetherland sweep)")->required();
+  stats->add_option("--by", stats_options.by, "bin by this varied column (at most twice: a table of pairs)")
+      ->expected(1)->take_all();
+  stats->add_option("--metric", stats_options.metrics, "a metric column to summarise (repeatable; "
+                    "default: the spec's pass bounds)")->take_all();
+  stats->add_option("--bins", stats_options.bins, "bins of a continuous column (default 10)")
+      ->check(CLI::Range(1, 1000));
+  stats->add_flag("--csv", stats_csv, "CSV (a header row, full precision) instead of a table");
+  stats->add_option("--plot", stats_plot, "draw the pass rate into FILE.png or FILE.svg (needs --by)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -338,6 +375,7 @@ int Main(int argc, char** argv) {
   if (*lin) return Linearize(lin_scenario, lin_sets);
   if (*plot) return Plot(plot_dir, plot_format);
   if (*report) return Report(report_dir);
+  if (*stats) return Stats(stats_db, stats_options, stats_csv, stats_plot);
   return Run(scenario, out_dir, sets);
 }
 
