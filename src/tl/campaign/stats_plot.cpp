@@ -57,25 +57,33 @@ void FillRect(plstream& pls, double x0, double x1, double y0, double y1) {
   pls.fill(4, x, y);
 }
 
-// Labels of bins at world positions 0 .. n-1 under the frame [x0, x1] (page fractions):
-// horizontal when they fit their slot, else vertical; returns the character heights used.
-double BinLabelsX(plstream& pls, const Page& page, const StatsKey& key, double x0, double x1) {
-  const std::size_t n = key.bins.size();
+// How a key's bin labels go under a frame of width frame_w (page fraction): horizontal
+// when the longest fits its slot, else vertical; and the room they take below the frame,
+// in character heights (a vertical label is about 0.6 character heights per glyph).
+struct BinLabelLayout {
+  bool vertical;
+  double room_ch;
+};
+BinLabelLayout LayOutBinLabels(const Page& page, const StatsKey& key, double frame_w) {
   std::size_t longest = 0;
   for (const StatsBin& b : key.bins) longest = std::max(longest, Glyphs(b.short_label));
-  const bool vertical = page.TextWidth(longest, 0.85) > 0.9 * (x1 - x0) / static_cast<double>(n);
+  const bool vertical = page.TextWidth(longest, 0.85) > 0.9 * frame_w / static_cast<double>(key.bins.size());
+  return {vertical, vertical ? 1.4 + 0.6 * 0.85 * static_cast<double>(longest) : 2.5};
+}
+
+// Labels of bins at world positions 0 .. n-1 under the frame [x0, x1] (page fractions).
+void DrawBinLabels(plstream& pls, const StatsKey& key, const BinLabelLayout& layout) {
+  const std::size_t n = key.bins.size();
   pls.schr(0.0, 0.85);
   for (std::size_t i = 0; i < n; ++i) {
     const double frac = (static_cast<double>(i) + 0.5) / static_cast<double>(n);
-    if (vertical) {
+    if (layout.vertical) {
       pls.mtex("bv", 0.7, frac, 1.0, key.bins[i].short_label.c_str());
     } else {
       pls.mtex("b", 1.5, frac, 0.5, key.bins[i].short_label.c_str());
     }
   }
   pls.schr(0.0, 0.95);
-  // Vertical labels take their length (in character widths, about half a height each).
-  return vertical ? 1.2 + 0.55 * 0.85 * static_cast<double>(longest) * page.ch_x / page.ch_y : 2.5;
 }
 
 // The axis title of a key: its name, and what a continuous key's positions are.
@@ -109,11 +117,8 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
   const double bar_w = 1.6 * page.ch_x;
   const double x0 = left, x1 = right - bar_w - 2.0 * page.ch_x;
   // The bottom margin fits the x labels (vertical ones are longer) and the axis title.
-  std::size_t x_glyphs = 0;
-  for (const StatsBin& b : kx.bins) x_glyphs = std::max(x_glyphs, Glyphs(b.short_label));
-  const bool x_vertical = page.TextWidth(x_glyphs, 0.85) > 0.9 * (x1 - x0) / static_cast<double>(nx);
-  const double x_label_ch = x_vertical ? 1.2 + 0.55 * 0.85 * static_cast<double>(x_glyphs) * page.ch_x / page.ch_y : 2.5;
-  const double y0 = (x_label_ch + 2.6) * page.ch_y, y1 = top;
+  const BinLabelLayout x_labels = LayOutBinLabels(page, kx, x1 - x0);
+  const double y0 = (x_labels.room_ch + 2.8) * page.ch_y, y1 = top;
 
   pls.vpor(x0, x1, y0, y1);
   pls.wind(-0.5, static_cast<double>(nx) - 0.5, -0.5, static_cast<double>(ny) - 0.5);
@@ -131,10 +136,10 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
     FillRect(pls, x - 0.5, x + 0.5, y - 0.5, y + 0.5);
     pls.col0(r.runs > 0 && r.pass_rate < kDarkBelow ? kWhite : kBlack);
     pls.schr(0.0, 0.95 * k);
-    const std::string rate = r.runs > 0 ? Format("%.2f", r.pass_rate) : "no runs";
+    const std::string rate = r.runs > 0 ? Format("%.2f", r.pass_rate) : "-";
     const std::string count = std::to_string(r.passes) + "/" + std::to_string(r.runs);
     pls.ptex(x, y + 0.12, 1.0, 0.0, 0.5, rate.c_str());
-    if (r.runs > 0) pls.ptex(x, y - 0.22, 1.0, 0.0, 0.5, count.c_str());
+    pls.ptex(x, y - 0.22, 1.0, 0.0, 0.5, count.c_str());
   }
   pls.schr(0.0, 0.95);
   // Cell borders in grey, the frame in black, bin labels, axis titles.
@@ -145,13 +150,13 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
   pls.col0(kBlack);
   pls.width(1.0);
   pls.box("bc", 0, 0, "bc", 0, 0);
-  BinLabelsX(pls, page, kx, x0, x1);
+  DrawBinLabels(pls, kx, x_labels);
   pls.schr(0.0, 0.85);
   for (std::size_t j = 0; j < ny; ++j) {
     pls.mtex("lv", 0.7, (static_cast<double>(j) + 0.5) / static_cast<double>(ny), 1.0, ky.bins[j].short_label.c_str());
   }
   pls.schr(0.0, 0.95);
-  pls.mtex("b", x_label_ch + 1.4, 0.5, 0.5, AxisTitle(kx).c_str());
+  pls.mtex("b", x_labels.room_ch + 1.6, 0.5, 0.5, AxisTitle(kx).c_str());
   pls.mtex("l", page.TextWidth(y_glyphs, 0.85) / page.ch_x / 0.55 + 1.6, 0.5, 0.5, AxisTitle(ky).c_str());
 
   // The colour bar: pass rate 0 .. 1 in 100 bands, labelled on its right.
@@ -167,8 +172,9 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
   pls.mtex("r", 4.2, 0.5, 0.5, "pass rate");
 }
 
-// One key: the pass rate of each bin with its Wilson 95% interval as an error bar, joined
-// across bins that have runs; numeric bins at their values, others at equal steps.
+// One key: the pass rate of each bin with its Wilson 95% interval as an error bar; numeric
+// bins at their values, joined by a line across bins that have runs; text bins at equal
+// steps, not joined.
 void DrawCurve(plstream& pls, const Page& page, const StatsTable& t) {
   const StatsKey& key = t.keys[0];
   const bool numeric = std::all_of(key.bins.begin(), key.bins.end(), [](const StatsBin& b) {
@@ -198,15 +204,10 @@ void DrawCurve(plstream& pls, const Page& page, const StatsTable& t) {
   if (key.continuous) xlo = key.bins.front().lo, xhi = key.bins[drawn.back()].hi;
 
   const double x0 = 7.0 * page.ch_x, x1 = 1.0 - 2.0 * page.ch_x;
-  double x_label_ch = 2.5;
-  if (!numeric) {
-    std::size_t longest = 0;
-    for (const StatsBin& b : key.bins) longest = std::max(longest, Glyphs(b.short_label));
-    if (page.TextWidth(longest, 0.85) > 0.9 * (x1 - x0) / static_cast<double>(key.bins.size())) {
-      x_label_ch = 1.2 + 0.55 * 0.85 * static_cast<double>(longest) * page.ch_x / page.ch_y;
-    }
-  }
-  const double y0 = (x_label_ch + 2.6) * page.ch_y, y1 = top;
+  // Numeric bins have a numeric axis; others their labels (vertical when long).
+  const BinLabelLayout x_labels =
+      numeric ? BinLabelLayout{false, 2.5} : LayOutBinLabels(page, key, x1 - x0);
+  const double y0 = (x_labels.room_ch + 2.8) * page.ch_y, y1 = top;
   pls.vpor(x0, x1, y0, y1);
   pls.wind(key.continuous ? xlo : xlo - pad, key.continuous ? xhi : xhi + pad, -0.04, 1.08);
 
@@ -217,8 +218,8 @@ void DrawCurve(plstream& pls, const Page& page, const StatsTable& t) {
   pls.col0(kBlack);
   pls.width(1.0);
   pls.box(numeric ? "bcnst" : "bc", 0, 0, "bcnstv", 0.2, 2);
-  if (!numeric) BinLabelsX(pls, page, key, x0, x1);
-  pls.mtex("b", x_label_ch + 1.4, 0.5, 0.5, AxisTitle(key).c_str());
+  if (!numeric) DrawBinLabels(pls, key, x_labels);
+  pls.mtex("b", x_labels.room_ch + 1.6, 0.5, 0.5, AxisTitle(key).c_str());
   pls.mtex("l", 4.0, 0.5, 0.5, "pass rate");
 
   // A continuous key's bin edges, faint, so a point reads as its bin.
@@ -245,9 +246,14 @@ void DrawCurve(plstream& pls, const Page& page, const StatsTable& t) {
     }
     const PLFLT x = x_of(i), y = r.pass_rate, lo = r.pass_ci.lo, hi = r.pass_ci.hi;
     pls.erry(1, &x, &lo, &hi);
+    pls.ssym(0.0, 2.5);
     pls.poin(1, &x, &y, 17);
-    xs.push_back(x);
-    ys.push_back(y);
+    pls.ssym(0.0, 1.0);
+    // Bins of a text key have no order between them: points, not a line.
+    if (numeric) {
+      xs.push_back(x);
+      ys.push_back(y);
+    }
   }
   flush();
   pls.width(1.0);
