@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -138,6 +139,10 @@ TEST(Percentile, LinearInterpolationBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(tl::Percentile(x, 100), 4.0);
   EXPECT_DOUBLE_EQ(tl::Percentile({7}, 5), 7.0);
   EXPECT_TRUE(std::isnan(tl::Percentile({}, 50)));
+  // A metric can be infinite (SQLite stores inf): between two infinities, not NaN.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(tl::Percentile({1, inf, inf}, 75), inf);
+  EXPECT_EQ(tl::Percentile({1, inf}, 50), inf);
 }
 
 TEST_F(Campaign, WholeCampaignIsOneRow) {

@@ -313,8 +313,10 @@ double Percentile(const std::vector<double>& x, double p) {
   if (x.empty()) return kNaN;
   const double h = static_cast<double>(x.size() - 1) * std::clamp(p, 0.0, 100.0) / 100.0;
   const std::size_t i = static_cast<std::size_t>(std::floor(h));
-  if (i + 1 >= x.size()) return x.back();
-  return x[i] + (h - static_cast<double>(i)) * (x[i + 1] - x[i]);
+  const double frac = h - static_cast<double>(i);
+  // On an order statistic, or between equal ones (infinities included), no arithmetic.
+  if (i + 1 >= x.size() || frac == 0.0 || x[i] == x[i + 1]) return x[std::min(i, x.size() - 1)];
+  return x[i] + frac * (x[i + 1] - x[i]);
 }
 
 StatsTable ComputeStats(const std::string& path, const StatsOptions& options) {
