@@ -1,7 +1,8 @@
 # Every tests/test_*.cpp is one GoogleTest executable under CTest.
 # Label "unit" (also run under sanitizers in CI) for all but test_closed_loop*.cpp,
 # which run whole scenarios and are labelled "closedloop", and test_figures.cpp, which
-# runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures", and
+# runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures" (as is
+# test_stats.cpp, which draws with PLplot: fontconfig's leaks fail LeakSanitizer), and
 # test_golden.cpp (outputs bit for bit against tests/golden/), labelled "golden".
 find_package(PNG REQUIRED)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -22,7 +23,7 @@ foreach(src ${_tests})
     set_tests_properties(${name} PROPERTIES LABELS closedloop)
   elseif(name STREQUAL "test_golden")
     set_tests_properties(${name} PROPERTIES LABELS golden)
-  elseif(name STREQUAL "test_figures")
+  elseif(name STREQUAL "test_figures" OR name STREQUAL "test_stats")
     set_tests_properties(${name} PROPERTIES LABELS figures)
   else()
     set_tests_properties(${name} PROPERTIES LABELS unit)

@@ -334,6 +334,7 @@ TEST_F(Campaign, BadInputIsOneLineNamingTheFile) {
   EXPECT_NE(e.find("whole_run_hlc_failures"), std::string::npos) << e;
   EXPECT_NE(ErrorOf(path_, {{"ship.kind", "helicopter.Xu", "controller.model.Xu@scale"}, {}, 10}).find("at most two"),
             std::string::npos);
+  EXPECT_NE(ErrorOf(path_, {{"ship.kind", "ship.kind"}, {}, 10}).find("--by ship.kind: given twice"), std::string::npos);
   // A missing file, a folder, a file that is not SQLite, a SQLite file without a campaign,
   // a campaign without runs.
   const std::string missing = (dir_.path() / "nope.sqlite").string();

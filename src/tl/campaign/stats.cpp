@@ -321,6 +321,9 @@ double Percentile(const std::vector<double>& x, double p) {
 
 StatsTable ComputeStats(const std::string& path, const StatsOptions& options) {
   if (options.by.size() > 2) throw StatsError(path + ": --by: at most two keys");
+  if (options.by.size() == 2 && options.by[0] == options.by[1]) {
+    throw StatsError(path + ": --by " + options.by[0] + ": given twice");
+  }
   if (options.bins < 1) throw StatsError(path + ": --bins: must be at least 1");
   std::error_code ec;
   if (!fs::exists(path, ec)) throw StatsError(path + ": no such file");

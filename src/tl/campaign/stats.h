@@ -112,7 +112,7 @@ struct StatsTable {
 // Reads the campaign database at path (read-only). Throws StatsError for a missing file, a
 // file that is not a campaign database (no `campaign` table, no `runs_pass` view, a
 // malformed `campaign` row), no runs, a --by key that is not a varied column, a --metric
-// that is not a metric column, more than two keys or bins < 1.
+// that is not a metric column, more than two keys, a key given twice or bins < 1.
 StatsTable ComputeStats(const std::string& path, const StatsOptions& options);
 
 // "FILE: N of M runs" (and "(incomplete)" when N < M): the first line of the output.
