@@ -699,6 +699,24 @@ TEST(Hardening, NonScalarKeysAreRefusedNotAborted) {
   EXPECT_TRUE(set.starts_with("--set 'sim={[a]: 1}': a key must be a plain name")) << set;
 }
 
+TEST(Hardening, AliasesThatContainThemselvesOrExplodeAreRefused) {
+  // A node its own descendant crashed the loader (stack overflow, found by issue 10's
+  // sweep-spec fuzzer); ten levels of ten-fold aliases expand 11 bytes a level to 1e7 nodes.
+  ExpectBad("name: &a [*a]\n", 0, "", "nested more than 200 levels deep (an alias that contains itself?)");
+  std::string bomb = "description: [&a0 [1,1,1,1,1,1,1,1,1,1]";
+  for (int i = 1; i < 8; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    bomb += ", &a" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 10; ++k) bomb += "," + prev;
+    bomb += "]";
+  }
+  ExpectBad(bomb + "]\n", 0, "", "the document expands to more than 200000 values");
+  const std::string set = SetError({"name=&a [*a]"});
+  EXPECT_TRUE(set.starts_with("--set 'name=&a [*a]': malformed value")) << set;
+  // An alias of a small section is fine.
+  EXPECT_NO_THROW(tl::LoadScenarioText("initial:\n  euler_rad: &e [0, 0, 0]\n  rate_body_radps: *e\n", kFile, "", "t"));
+}
+
 TEST(Hardening, AFolderIsNotAScenario) {
   TempDir dir;
   dir.Write("sub/x.txt", "");

@@ -25,6 +25,7 @@ namespace {
 
 constexpr const char* kTopKeys[] = {"name", "description", "base", "set", "vary", "seeds", "seed", "pass", "grid_mode"};
 constexpr long long kMaxRuns = 100000000;  // 1e8 runs: far beyond any campaign, bounds the products
+constexpr size_t kMaxCheckedValues = 10000;  // distinct grid and choice values (each loads the base)
 
 std::uint64_t Fnv1a64(const std::string& bytes) {
   std::uint64_t h = 14695981039346656037ull;
@@ -99,7 +100,8 @@ std::string FlowText(const YAML::Node& n) {
   const bool plain_safe = !v.empty() && v.find_first_of(",[]{}#&*!|>'\"%@`\n\r\t") == std::string::npos &&
                           v.find(": ") == std::string::npos && v.front() != ' ' && v.back() != ' ' &&
                           v.back() != ':' && v.front() != '-' && v.front() != '?';
-  if (n.Tag() != "!" && (plain_safe || (v.front() == '-' && v.size() > 1 && std::isdigit(static_cast<unsigned char>(v[1]))))) {
+  const bool negative_number = v.size() > 1 && v.front() == '-' && std::isdigit(static_cast<unsigned char>(v[1]));
+  if (n.Tag() != "!" && (plain_safe || negative_number)) {
     return tag + v;
   }
   std::string q = "'";
@@ -116,13 +118,14 @@ bool PlainNumber(const YAML::Node& n, double* out) {
   return ec == std::errc() && end == s.data() + s.size() && !s.empty() && std::isfinite(*out);
 }
 
-// A catalog path for a key as written: list indices "[3]" become "[]".
+// A catalog path for a key as written: list indices "[3]" (1 to 9 digits) become "[]";
+// anything else in brackets is left, so that the key is not one of the catalog.
 std::string CatalogPath(const std::string& key) {
   std::string out;
   for (size_t i = 0; i < key.size(); ++i) {
-    if (key[i] == '[') {
-      const size_t close = key.find(']', i);
-      if (close == std::string::npos) return key;
+    const size_t close = key[i] == '[' ? key.find(']', i) : std::string::npos;
+    const std::string digits = close == std::string::npos ? "" : key.substr(i + 1, close - i - 1);
+    if (!digits.empty() && digits.size() <= 9 && digits.find_first_not_of("0123456789") == std::string::npos) {
       out += "[]";
       i = close;
     } else {
@@ -188,6 +191,7 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
   } catch (const YAML::Exception& e) {
     throw SpecError(file_ + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + Quoted(e.msg, 120));
   }
+  if (const std::string problem = YamlSizeProblem(root); !problem.empty()) fail(root, "", "malformed YAML: " + problem);
   if (!root.IsMap()) fail(root, "", "expected a mapping with base, set, vary, seeds, seed and pass");
   const std::vector<std::string> top(std::begin(kTopKeys), std::end(kTopKeys));
   std::set<std::string> seen;
@@ -240,13 +244,18 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
   base_hash_ = Fnv1a64Hex(base_text);
 
   // 3. Every key a spec may name is a scenario key the loader declares.
-  std::vector<std::string> catalog;
-  for (const KeyInfo& k : DescribeScenarioKeys()) catalog.push_back(k.path);
+  std::vector<std::string> catalog, examples;  // examples: "[]" as "[0]", for "did you mean"
+  for (const KeyInfo& k : DescribeScenarioKeys()) {
+    catalog.push_back(k.path);
+    std::string e = k.path;
+    for (size_t at; (at = e.find("[]")) != std::string::npos;) e.replace(at, 2, "[0]");
+    examples.push_back(e);
+  }
   const auto check_key = [&](const YAML::Node& n, const std::string& section) {
     if (!n.IsScalar() || n.Scalar().empty()) fail(n, section, "a key must be a dotted scenario key");
     const std::string& k = n.Scalar();
     if (std::find(catalog.begin(), catalog.end(), CatalogPath(k)) == catalog.end()) {
-      fail(n, section + ": " + Quoted(k, 80), "not a scenario key" + Suggest(k, catalog) + " (tetherland keys lists them)");
+      fail(n, section + ": " + Quoted(k, 80), "not a scenario key" + Suggest(k, examples) + " (tetherland keys lists them)");
     }
     if (k == "seed") fail(n, section + ": seed", "each run's scenario seed is drawn from the campaign's `seed`");
   };
@@ -354,7 +363,7 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
     if (!own && base_values.count(model_key)) set_overrides_.push_back(model_key + "=" + ListText(base_values[model_key]));
   }
 
-  // 7. Shapes, same_as targets, columns, and every value checked against its key's range.
+  // 7. Shapes, same_as targets, columns.
   std::vector<std::string> columns;
   for (VaryEntry& e : vary_) {
     const auto it = base_values.find(e.key);
@@ -385,7 +394,26 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
       if (std::find(columns.begin(), columns.end(), c) != columns.end()) throw SpecError(where + ": column " + c + " twice");
       columns.push_back(c);
     }
-    // The values a run can take (a grid's and a choice's items, a range's ends).
+    if (e.dist == DistKind::kGrid) grid_.push_back(static_cast<size_t>(&e - vary_.data()));
+  }
+
+  // 8. The number of runs.
+  grid_points_ = grid_.empty() ? 1 : (one_at_a_time_ ? 0 : 1);
+  for (size_t g : grid_) {
+    const long long n = static_cast<long long>(vary_[g].items.size());
+    grid_points_ = one_at_a_time_ ? grid_points_ + n : grid_points_ * n;
+    if (grid_points_ > kMaxRuns) fail(vary, "vary", "the grid has more than 1e8 points");
+  }
+  if (grid_points_ * seeds_ > kMaxRuns || grid_points_ * seeds_ / seeds_ != grid_points_) {
+    fail(root["seeds"], "seeds", "the campaign has more than 1e8 runs");
+  }
+  total_runs_ = grid_points_ * seeds_;
+
+  // 8b. Every value a run can take (a grid's and a choice's items, a range's ends), each
+  // distinct one loaded once against its key's range.
+  std::set<std::string> checked;
+  for (const VaryEntry& e : vary_) {
+    const std::string where = file_ + ":" + std::to_string(e.line) + ": vary: " + e.key;
     std::vector<double> ends;
     if (e.dist == DistKind::kUniform || e.dist == DistKind::kLogUniform) ends = {e.a, e.b};
     if (e.dist == DistKind::kNormal) ends = {e.a};
@@ -405,6 +433,11 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
       texts.push_back(ListText(v));
     }
     for (const std::string& t : texts) {
+      if (!checked.insert(e.key + "=" + t).second) continue;
+      if (checked.size() > kMaxCheckedValues) {
+        throw SpecError(where + ": more than " + std::to_string(kMaxCheckedValues) +
+                        " distinct grid and choice values in the spec (each is checked before the runs)");
+      }
       std::vector<std::string> o = set_overrides_;
       o.push_back(e.key + "=" + t);
       try {
@@ -413,20 +446,7 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
         throw SpecError(where + ": the value " + Quoted(t, 60) + " does not load: " + err.what());
       }
     }
-    if (e.dist == DistKind::kGrid) grid_.push_back(static_cast<size_t>(&e - vary_.data()));
   }
-
-  // 8. The number of runs.
-  grid_points_ = grid_.empty() ? 1 : (one_at_a_time_ ? 0 : 1);
-  for (size_t g : grid_) {
-    const long long n = static_cast<long long>(vary_[g].items.size());
-    grid_points_ = one_at_a_time_ ? grid_points_ + n : grid_points_ * n;
-    if (grid_points_ > kMaxRuns) fail(vary, "vary", "the grid has more than 1e8 points");
-  }
-  if (grid_points_ * seeds_ > kMaxRuns || grid_points_ * seeds_ / seeds_ != grid_points_) {
-    fail(root["seeds"], "seeds", "the campaign has more than 1e8 runs");
-  }
-  total_runs_ = grid_points_ * seeds_;
 
   // 9. The metric columns: run 0's summary keys (and a measured run's, when the sensing
   // mode is varied), then the pass bounds, each a metric.

@@ -587,6 +587,9 @@ YAML::Node LoadOneDocument(const std::string& text, const std::string& where, bo
   } catch (const YAML::Exception& e) {
     throw ConfigError(at(e.mark.line) + ": malformed YAML: " + Quoted(e.msg, 120));
   }
+  if (const std::string problem = YamlSizeProblem(root); !problem.empty()) {
+    throw ConfigError(where + ": malformed YAML: " + problem);
+  }
   // Content that reads as nothing (yaml-cpp skips a stray ',' and all after it).
   const std::string& v = d.only_scalar;
   if (root.IsNull() && d.content && !(v == "~" || v == "null" || v == "Null" || v == "NULL")) {

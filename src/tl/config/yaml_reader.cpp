@@ -148,6 +148,29 @@ std::string NumberText(double v) {
   return buf;
 }
 
+namespace {
+bool WithinBounds(const YAML::Node& n, int depth, long long* budget) {
+  if (depth > 200 || --*budget < 0) return false;
+  if (n.IsSequence()) {
+    for (const YAML::Node& item : n) {
+      if (!WithinBounds(item, depth + 1, budget)) return false;
+    }
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) {
+      if (!WithinBounds(kv.first, depth + 1, budget) || !WithinBounds(kv.second, depth + 1, budget)) return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+std::string YamlSizeProblem(const YAML::Node& n) {
+  long long budget = 200000;
+  if (WithinBounds(n, 0, &budget)) return "";
+  return budget < 0 ? "the document expands to more than 200000 values (YAML aliases repeated?)"
+                    : "nested more than 200 levels deep (an alias that contains itself?)";
+}
+
 size_t EditDistance(std::string_view a, std::string_view b) {
   std::vector<size_t> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = j;

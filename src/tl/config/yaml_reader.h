@@ -84,6 +84,10 @@ std::string OneLine(std::string_view s);
 bool IsValidUtf8(std::string_view s);
 // A number for an error line: integers exactly, else 6 significant digits.
 std::string NumberText(double v);
+// "" when the document n is of bounded size, else what is wrong: YAML aliases can make a
+// node its own descendant (`&a [*a]`) or expand a short text into millions of nodes, which
+// a recursive reader would follow forever. Bounds: depth 200, 200000 nodes visited.
+std::string YamlSizeProblem(const YAML::Node& n);
 // Levenshtein distance (for "did you mean").
 size_t EditDistance(std::string_view a, std::string_view b);
 
