@@ -13,7 +13,7 @@ secs=${FUZZ_SECONDS:-60}
 # libFuzzer's seed: fixed by default, so that CI replays the same input sequence (up to
 # its time budget) and a found input is reproducible; FUZZ_SEED=0 draws a fresh one.
 seed=${FUZZ_SEED:-1}
-harnesses=(fuzz_scenario fuzz_inputs_csv)
+harnesses=(fuzz_scenario fuzz_inputs_csv fuzz_sweep_spec)
 build=build-fuzz
 run=$build/fuzz-run
 

@@ -65,13 +65,14 @@ std::map<std::string, bool> KnownFailures() {
 // Runs harness `name` on data; "" when the contract held.
 std::string Check(const std::string& name, const std::string& data, const std::string& base_dir) {
   if (name == "fuzz_scenario") return tl::fuzz::CheckScenario(data, base_dir);
+  if (name == "fuzz_sweep_spec") return tl::fuzz::CheckSweepSpec(data, base_dir);
   return tl::fuzz::CheckInputsCsv(data);
 }
 
 class FuzzReplay : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override { tl::fuzz::WriteBaseDirFiles(dir_.path()); }
-  TempDir dir_;  // base_dir of the scenario inputs, as the fuzz target has one
+  TempDir dir_;  // base_dir of the scenario and sweep spec inputs, as the fuzz targets have one
 };
 
 }  // namespace
@@ -103,7 +104,8 @@ TEST_P(FuzzReplay, FoundInputsMeetTheContractOrAreKnownFailures) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Harness, FuzzReplay, ::testing::Values("fuzz_scenario", "fuzz_inputs_csv"));
+INSTANTIATE_TEST_SUITE_P(Harness, FuzzReplay,
+                         ::testing::Values("fuzz_scenario", "fuzz_inputs_csv", "fuzz_sweep_spec"));
 
 // Every entry of known_failures.txt names a file that exists.
 TEST(FuzzKnownFailures, EveryEntryNamesARegressionFile) {
@@ -140,6 +142,20 @@ TEST(FuzzContract, ScenarioCheckPassesAValidScenarioAndCatchesAForeignException)
   EXPECT_EQ(tl::fuzz::CheckScenario("open_loop:\n  inputs_csv: u.csv\n", dir.path().string()), "");
   // A refused scenario meets the contract by its one-line error.
   EXPECT_EQ(tl::fuzz::CheckScenario("sim:\n  duration_s: -1\n", dir.path().string()), "");
+}
+
+TEST(FuzzContract, SweepSpecCheckPassesValidSpecsAndOneLineErrors) {
+  TempDir dir;
+  tl::fuzz::WriteBaseDirFiles(dir.path());
+  const std::string d = dir.path().string();
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("seeds: 2\nvary:\n  helicopter.Xu: {grid: [-0.1, -0.2]}\n", d), "");
+  // The base scenarios of base_dir load, lists and all.
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("base: s.yaml\nvary:\n  ship.multisine.roll[1].amp: {uniform: [0, 0.1]}\n", d), "");
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("base: o.yaml\n", d), "");
+  // Refused specs meet the contract by their one-line error, the spec's or the base's.
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("seeds: 0\n", d), "");
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("base: u.csv\n", d), "");
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("vary: {a: [\n", d), "");
 }
 
 TEST(FuzzContract, CsvCheckPassesValidRowsAndOneLineErrors) {

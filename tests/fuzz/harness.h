@@ -1,4 +1,4 @@
-// Fuzz harness bodies (issue 9, "Fuzzing in CI"): plain functions that run one input through
+// Fuzz harness bodies (issue 9, "Fuzzing in CI"; the sweep spec, issue 10): plain functions that run one input through
 // a reader and check its contract, shared by the libFuzzer targets (fuzz_*.cpp, clang,
 // scripts/fuzz.sh) and the replay of the corpus and of found inputs in the normal test run
 // (tests/test_fuzz_regressions.cpp). Each Check* returns "" when the input met the
@@ -7,7 +7,8 @@
 // The contract: the reader returns a valid result, or throws tl::ConfigError whose what()
 // is one non-empty line of at most kMaxMessageBytes bytes, with no control byte (below
 // 0x20, or DEL), starting with the input's file name (or "--set" for an override). Any
-// other exception, or a sanitizer report in the fuzz build, breaks it.
+// other exception, or a sanitizer report in the fuzz build, breaks it. A sweep spec
+// (tl::Campaign) may throw tl::SpecError or tl::ConfigError, by the same rules.
 #pragma once
 
 #include <cxxabi.h>
@@ -23,6 +24,7 @@
 #include <typeinfo>
 #include <vector>
 
+#include "tl/campaign/campaign.h"
 #include "tl/config/inputs_csv.h"
 #include "tl/config/scenario.h"
 #include "tl/config/yaml_reader.h"
@@ -31,6 +33,7 @@ namespace tl::fuzz {
 
 inline constexpr const char* kScenarioFile = "fuzz.yaml";  // the scenario's name in errors
 inline constexpr const char* kCsvFile = "fuzz.csv";        // the CSV's name in errors
+inline constexpr const char* kSpecFile = "fuzz_spec.yaml"; // the sweep spec's name in errors
 inline constexpr size_t kMaxMessageBytes = 600;
 inline constexpr std::string_view kSetPrefix = "--set ";   // a line that is an override
 
@@ -104,10 +107,17 @@ inline bool NamesSystemFile(std::string_view data) {
 }
 
 // Files a scenario input may name relative to base_dir: a valid inputs CSV u.csv and a
-// directory d.
+// directory d; and the base scenarios a sweep spec may name (`base: s.yaml`): s.yaml, a
+// short run on multisine deck motion with lists (ship.multisine.roll[1].amp), and
+// o.yaml, an open-loop run reading u.csv.
 inline void WriteBaseDirFiles(const std::filesystem::path& base_dir) {
   std::filesystem::create_directories(base_dir / "d");
   std::ofstream(base_dir / "u.csv", std::ios::binary) << "t,a,b,dcol,dped,F\n0,0,0,-1,0,50\n1,0,0,-1,0,50\n";
+  std::ofstream(base_dir / "s.yaml", std::ios::binary)
+      << "sim:\n  duration_s: 1\nship:\n  kind: multisine\n  multisine:\n"
+         "    roll: [{amp: 0.01, freq_hz: 0.1}, {amp: 0.02, freq_hz: 0.2, phase_rad: 1}]\n"
+         "    heave: [{amp: 0.1, freq_hz: 0.3}]\n";
+  std::ofstream(base_dir / "o.yaml", std::ios::binary) << "sim:\n  duration_s: 1\nopen_loop:\n  inputs_csv: u.csv\n";
 }
 
 // "" when every sensor channel of a loaded scenario has the ticks its fields promise
@@ -177,6 +187,46 @@ inline std::string CheckInputsCsv(std::string_view data) {
     return "exception " + CurrentExceptionType() + " instead of tl::ConfigError: " + Printable(e.what());
   } catch (...) {
     return "exception " + CurrentExceptionType() + " instead of tl::ConfigError";
+  }
+  return "";
+}
+
+// The sweep spec: tl::Campaign(data, kSpecFile, base_dir), which parses the spec, loads its
+// base scenario (a built-in or a file of base_dir) once per checked value and plans the
+// runs. An accepted spec must have 1..1e8 runs whose first and last plans are made without
+// an exception, each ending with the run's seed override.
+inline std::string CheckSweepSpec(std::string_view data, const std::string& base_dir) {
+  if (NamesSystemFile(data)) return "";
+  try {
+    const Campaign c(std::string(data), kSpecFile, base_dir);
+    const long long n = c.total_runs();
+    if (n < 1 || n > 100000000) return "accepted a campaign of " + std::to_string(n) + " runs";
+    for (const long long i : {0LL, n - 1}) {
+      try {
+        const RunPlan p = c.Plan(i);
+        if (p.run_index != i || p.overrides.empty() || !p.overrides.back().starts_with("seed=")) {
+          return "Plan(" + std::to_string(i) + ") of an accepted spec is not run " + std::to_string(i) +
+                 " with its seed override";
+        }
+        if (p.values.size() != c.vary_columns().size()) {
+          return "Plan(" + std::to_string(i) + ") has " + std::to_string(p.values.size()) + " values for " +
+                 std::to_string(c.vary_columns().size()) + " columns";
+        }
+      } catch (const std::exception& e) {
+        return "Plan(" + std::to_string(i) + ") of an accepted spec threw " + CurrentExceptionType() + ": " +
+               Printable(e.what());
+      } catch (...) {
+        return "Plan(" + std::to_string(i) + ") of an accepted spec threw " + CurrentExceptionType();
+      }
+    }
+  } catch (const SpecError& e) {
+    return CheckErrorLine(e.what(), {kSpecFile});
+  } catch (const ConfigError& e) {
+    return CheckErrorLine(e.what(), {kSpecFile});
+  } catch (const std::exception& e) {
+    return "exception " + CurrentExceptionType() + " instead of tl::SpecError: " + Printable(e.what());
+  } catch (...) {
+    return "exception " + CurrentExceptionType() + " instead of tl::SpecError";
   }
   return "";
 }

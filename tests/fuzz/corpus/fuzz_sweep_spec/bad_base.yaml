@@ -1,0 +1,2 @@
+base: no-such.yaml
+seeds: 2

@@ -1,0 +1,4 @@
+set:
+  helicopter.Xu: 1
+vary:
+  helicopter.Xu: {grid: [1]}

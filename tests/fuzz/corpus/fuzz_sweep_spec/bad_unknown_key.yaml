@@ -1,0 +1,4 @@
+base: paper
+varyy: {}
+vary:
+  helicopter.Xuu: {grid: [1]}
