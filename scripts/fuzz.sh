@@ -23,7 +23,7 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebI
   -DTL_BENCH=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]}" >/dev/null
 
-# Known failures: "harness/file [sanitizer]" lines, comments after '#'.
+# Known failures: "harness/file [sanitizer|crash|timeout]" lines, comments after '#'.
 known_of() {
   sed 's/#.*//' tests/fuzz/known_failures.txt | awk -v h="$1/" 'index($1, h) == 1 { print substr($1, length(h) + 1) }'
 }
@@ -43,10 +43,11 @@ for h in "${harnesses[@]}"; do
   declare -A is_known=()
   for f in "${known[@]}"; do [[ -n "$f" ]] && is_known[$f]=1; done
 
-  # Every known failure must still fail under the sanitizers: the list only shrinks.
+  # Every known failure must still fail under the sanitizers, within the run's time and
+  # memory limits (a timeout is a failure): the list only shrinks.
   for f in "${known[@]}"; do
     [[ -n "$f" ]] || continue
-    if "$bin" "tests/fuzz/regressions/$h/$f" >"$dir/known/$f.log" 2>&1; then
+    if "$bin" -rss_limit_mb=2048 -timeout=10 "tests/fuzz/regressions/$h/$f" >"$dir/known/$f.log" 2>&1; then
       echo "fuzz: $h: tests/fuzz/regressions/$h/$f now meets the contract: remove it from tests/fuzz/known_failures.txt"
       failed=1
     fi

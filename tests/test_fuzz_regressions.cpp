@@ -2,9 +2,10 @@
 // every found input of tests/fuzz/regressions/<harness>/ goes through the harness's own
 // check (tests/fuzz/harness.h) in the normal test run. An input listed in
 // tests/fuzz/known_failures.txt is a known defect still to fix: it must still fail (an
-// entry that passes is an error, so the list only shrinks). An entry marked "sanitizer"
-// breaks the contract only under the sanitizers (scripts/fuzz.sh checks it there) and is
-// not run here.
+// entry that passes is an error, so the list only shrinks). An entry with a mark is
+// checked by scripts/fuzz.sh in the fuzz build and not run here: "sanitizer" (it breaks
+// the contract only under the sanitizers), "crash" (it kills the process, a stack
+// overflow), "timeout" (it runs past libFuzzer's -timeout or -rss_limit_mb).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -47,7 +48,7 @@ std::vector<fs::path> FilesIn(const fs::path& dir) {
   return files;
 }
 
-// known_failures.txt: "harness/file" -> marked "sanitizer" (only a sanitizer sees it).
+// known_failures.txt: "harness/file" -> marked (sanitizer, crash, timeout: fuzz.sh checks it).
 std::map<std::string, bool> KnownFailures() {
   std::map<std::string, bool> known;
   std::ifstream in(kFuzzDir / "known_failures.txt");
@@ -57,7 +58,7 @@ std::map<std::string, bool> KnownFailures() {
     std::string entry, mark;
     if (!(words >> entry)) continue;
     words >> mark;
-    known[entry] = mark == "sanitizer";
+    known[entry] = !mark.empty();
   }
   return known;
 }
@@ -93,7 +94,7 @@ TEST_P(FuzzReplay, FoundInputsMeetTheContractOrAreKnownFailures) {
   for (const fs::path& f : FilesIn(kFuzzDir / "regressions" / GetParam())) {
     const std::string entry = GetParam() + "/" + f.filename().string();
     const auto k = known.find(entry);
-    if (k != known.end() && k->second) continue;  // sanitizer-only: scripts/fuzz.sh
+    if (k != known.end() && k->second) continue;  // marked: scripts/fuzz.sh checks it
     const std::string why = Check(GetParam(), ReadFile(f), dir_.path().string());
     if (k == known.end()) {
       EXPECT_EQ(why, "") << f;
@@ -109,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(Harness, FuzzReplay,
 
 // Every entry of known_failures.txt names a file that exists.
 TEST(FuzzKnownFailures, EveryEntryNamesARegressionFile) {
-  for (const auto& [entry, sanitizer] : KnownFailures()) {
+  for (const auto& [entry, marked] : KnownFailures()) {
     EXPECT_TRUE(fs::is_regular_file(kFuzzDir / "regressions" / entry)) << entry;
   }
 }

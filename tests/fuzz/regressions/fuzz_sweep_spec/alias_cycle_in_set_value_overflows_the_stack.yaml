@@ -1,0 +1,2 @@
+set:
+  sim.duration_s: &a [*a]

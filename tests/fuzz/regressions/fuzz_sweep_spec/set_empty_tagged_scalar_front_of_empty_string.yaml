@@ -1,0 +1,2 @@
+set:
+  description: !!str

@@ -1,0 +1,2 @@
+vary:
+  "ship.multisine.roll[\x01].amp": {poisson: 1}

@@ -1,0 +1,2 @@
+vary:
+  "ship.multisine.roll[\n].amp": {grid: [1]}
