@@ -30,7 +30,7 @@ known_of() {
 
 rm -rf "$run"
 mkdir -p "$run/tmp"
-export TMPDIR=$PWD/$run/tmp  # fuzz_scenario's base folder for relative paths
+export TMPDIR=$PWD/$run/tmp  # the base folder of fuzz_scenario and fuzz_sweep_spec for relative paths
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=0

@@ -1,8 +1,7 @@
-base: s.yaml
 set:
-  "ship.multisine.heave[0].amp": !!float 0.1
+  "helicopter.Xa": !!float 0.1
   description: "quoted \t text"
 vary:
-  "ship.multisine.roll[0].amp": {grid: [0.01, !!float 2e-2]}
-  ? ship.multisine.roll[1].freq_hz
-  : same_as: "ship.multisine.roll[0].amp"
+  "helicopter.Xu": {grid: [-0.1, !!float -2e-1]}
+  ? helicopter.Yv
+  : same_as: "helicopter.Xu"
