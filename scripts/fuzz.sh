@@ -13,7 +13,7 @@ secs=${FUZZ_SECONDS:-60}
 # libFuzzer's seed: fixed by default, so that CI replays the same input sequence (up to
 # its time budget) and a found input is reproducible; FUZZ_SEED=0 draws a fresh one.
 seed=${FUZZ_SEED:-1}
-harnesses=(fuzz_scenario fuzz_inputs_csv)
+harnesses=(fuzz_scenario fuzz_inputs_csv fuzz_sweep_spec)
 build=build-fuzz
 run=$build/fuzz-run
 
@@ -23,14 +23,14 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebI
   -DTL_BENCH=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]}" >/dev/null
 
-# Known failures: "harness/file [sanitizer]" lines, comments after '#'.
+# Known failures: "harness/file [sanitizer|crash|timeout]" lines, comments after '#'.
 known_of() {
   sed 's/#.*//' tests/fuzz/known_failures.txt | awk -v h="$1/" 'index($1, h) == 1 { print substr($1, length(h) + 1) }'
 }
 
 rm -rf "$run"
 mkdir -p "$run/tmp"
-export TMPDIR=$PWD/$run/tmp  # fuzz_scenario's base folder for relative paths
+export TMPDIR=$PWD/$run/tmp  # the base folder of fuzz_scenario and fuzz_sweep_spec for relative paths
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=0
@@ -43,10 +43,11 @@ for h in "${harnesses[@]}"; do
   declare -A is_known=()
   for f in "${known[@]}"; do [[ -n "$f" ]] && is_known[$f]=1; done
 
-  # Every known failure must still fail under the sanitizers: the list only shrinks.
+  # Every known failure must still fail under the sanitizers, within the run's time and
+  # memory limits (a timeout is a failure): the list only shrinks.
   for f in "${known[@]}"; do
     [[ -n "$f" ]] || continue
-    if "$bin" "tests/fuzz/regressions/$h/$f" >"$dir/known/$f.log" 2>&1; then
+    if "$bin" -rss_limit_mb=2048 -timeout=10 "tests/fuzz/regressions/$h/$f" >"$dir/known/$f.log" 2>&1; then
       echo "fuzz: $h: tests/fuzz/regressions/$h/$f now meets the contract: remove it from tests/fuzz/known_failures.txt"
       failed=1
     fi
