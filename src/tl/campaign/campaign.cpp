@@ -239,7 +239,11 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
       fail(root["base"], "base", Quoted(base_) + " is neither a built-in scenario nor a scenario file");
     }
     base_path_ = p.string();
-    base_text = ReadFile(base_path_, "the base scenario");
+    try {
+      base_text = ReadFile(base_path_, "the base scenario");
+    } catch (const SpecError& e) {
+      fail(root["base"], "base", e.what());
+    }
   }
   base_hash_ = Fnv1a64Hex(base_text);
 
@@ -266,6 +270,7 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
     if (!set.IsMap()) fail(set, "set", "expected a mapping of scenario keys to values");
     for (const auto& kv : set) {
       check_key(kv.first, "set");
+      if (set_keys.count(kv.first.Scalar())) fail(kv.first, "set: " + kv.first.Scalar(), "given twice");
       set_keys.insert(kv.first.Scalar());
       set_overrides_.push_back(kv.first.Scalar() + "=" + FlowText(kv.second));
     }
@@ -483,6 +488,9 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
       }
       double bound = 0.0;
       if (!PlainNumber(kv.second, &bound)) fail(kv.second, "pass: " + m, "expected a number (the metric's upper bound)");
+      for (const auto& [name, b] : pass_) {
+        if (name == m) fail(kv.first, "pass: " + m, "given twice");
+      }
       pass_.emplace_back(m, bound);
     }
   }

@@ -1,0 +1,1 @@
+--set description=&a [*a]
