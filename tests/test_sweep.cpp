@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,11 +33,12 @@ using testing::CliResult;
 using testing::RunCli;
 using testing::TempDir;
 
-// 120 runs of 10 s of the paper's case, a grid and a drawn value (one run ~2 ms).
+// 120 runs of 30 s of the paper's case, a grid and a drawn value (one run ~5 ms: long
+// enough that a kill lands half way).
 constexpr long long kRuns = 120;
 const char* kSpec =
     "base: paper\n"
-    "set:\n  sim.duration_s: 10\n"
+    "set:\n  sim.duration_s: 30\n"
     "vary:\n"
     "  controller.h_d_m: {grid: [2.0, 2.5, 3.0]}\n"
     "  helicopter.Xu: {scale: {uniform: [0.8, 1.2]}}\n"
@@ -141,6 +144,59 @@ TEST_F(Sweep, KilledHalfWayThenResumedGivesTheSameTable) {
   EXPECT_NE(r.out.find(std::to_string(kRuns - before) + " stored now, " + std::to_string(before) + " before"),
             std::string::npos)
       << r.out;
+  EXPECT_EQ(Dump(path), ref_);
+}
+
+// The rank (OMPI_COMM_WORLD_RANK) of a process started by mpirun, or -1.
+int MpiRankOf(pid_t pid) {
+  const std::string env = testing::ReadFile("/proc/" + std::to_string(pid) + "/environ");
+  const std::string key = std::string("OMPI_COMM_WORLD_RANK=");
+  for (size_t at = 0; at < env.size(); at = env.find('\0', at) + 1) {
+    if (env.compare(at, key.size(), key) == 0) return std::atoi(env.c_str() + at + key.size());
+    if (env.find('\0', at) == std::string::npos) break;
+  }
+  return -1;
+}
+
+TEST_F(Sweep, AnMpiRankThatDiesLosesOnlyItsRunInFlight) {
+  const std::string path = db("rank.sqlite");
+  std::vector<std::string> args = {"--allow-run-as-root", "--oversubscribe", "-np", "3", testing::kBinary,
+                                   "sweep", spec_, "--db", path, "--mpi"};
+  std::vector<char*> argv;
+  std::string mpirun = "mpirun";
+  argv.push_back(mpirun.data());
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawnp(&pid, "mpirun", &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  ASSERT_TRUE(WaitForRows(path, kRuns / 3, pid)) << "the MPI sweep ended before a third of its runs";
+  // A worker (rank 1 or 2) is killed: Open MPI then ends the job.
+  pid_t worker = -1;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = testing::ReadFile(entry.path() / "stat");
+    const size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    int ppid = 0;
+    char state = 0;
+    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) != 2 || ppid != pid) continue;
+    if (MpiRankOf(std::stoi(name)) > 0) worker = std::stoi(name);
+  }
+  ASSERT_GT(worker, 0) << "no worker rank found among mpirun's children";
+  ASSERT_EQ(kill(worker, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const long long before = Rows(path);
+  EXPECT_LT(before, kRuns) << "the job went on to the end without its rank";
+  // The next resume (threads here) redoes what was lost; nothing is written twice.
+  const CliResult r = RunCli({"sweep", spec_, "--db", path, "--jobs", "2"}, dir_.path());
+  ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(Dump(path), ref_);
 }
 
