@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "runs_table.h"
 #include "temp_dir.h"
 #include "tl/campaign/campaign.h"
 #include "tl/campaign/sqlite_db.h"
@@ -198,28 +199,7 @@ TEST(CampaignMetrics, SummaryFlattensToNamedNumbers) {
   EXPECT_EQ(by.count("wall_time_s") + by.count("real_time_factor") + by.count("status") + by.count("sensing_ideal"), 0u);
 }
 
-// The rows of runs as text, every number to the bit (%a), in run order.
-std::string Dump(const std::string& path) {
-  SqliteDb db(path, true);
-  SqliteStmt q = db.Prepare("SELECT * FROM runs ORDER BY run_index");
-  std::string out;
-  while (q.Step()) {
-    for (int c = 0; c < q.ColumnCount(); ++c) {
-      char buf[64];
-      if (q.IsNull(c)) {
-        out += "NULL";
-      } else if (q.IsText(c)) {
-        out += q.ColumnText(c);
-      } else {
-        std::snprintf(buf, sizeof buf, "%a", q.ColumnDouble(c));
-        out += buf;
-      }
-      out += '|';
-    }
-    out += '\n';
-  }
-  return out;
-}
+const auto Dump = testing::DumpRunsTable;
 
 TEST(CampaignStore, ThreadsGiveTheSameTableAndResumeSkipsFinishedRuns) {
   TempDir dir;

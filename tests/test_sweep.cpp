@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
+#include "runs_table.h"
 #include "temp_dir.h"
 #include "tl/campaign/sqlite_db.h"
 
@@ -46,22 +47,7 @@ const char* kSpec =
     "seeds: 40\nseed: 3\n"
     "pass:\n  max_abs_x_rel_m: 0.2\n";
 
-// Every row of runs as text, each number to the bit (%a), in run order.
-std::string Dump(const std::string& path) {
-  SqliteDb db(path, true);
-  SqliteStmt q = db.Prepare("SELECT * FROM runs ORDER BY run_index");
-  std::string out;
-  while (q.Step()) {
-    for (int c = 0; c < q.ColumnCount(); ++c) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%a", q.ColumnDouble(c));
-      out += q.IsNull(c) ? "NULL" : q.IsText(c) ? q.ColumnText(c) : buf;
-      out += '|';
-    }
-    out += '\n';
-  }
-  return out;
-}
+const auto Dump = testing::DumpRunsTable;
 
 long long Rows(const std::string& path) {
   try {
@@ -74,22 +60,24 @@ long long Rows(const std::string& path) {
   }
 }
 
-// Starts tetherland with args (stdout and stderr to /dev/null); returns its pid.
-pid_t Spawn(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s = {testing::kBinary};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
+// Starts program (looked up on PATH) with args, stdout and stderr to /dev/null; its pid.
+pid_t Spawn(const std::string& program, std::vector<std::string> args) {
+  args.insert(args.begin(), program);
   std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
+  for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
   pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  EXPECT_EQ(posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&fa);
   return pid;
 }
+
+// tetherland with args.
+pid_t Spawn(const std::vector<std::string>& args) { return Spawn(testing::kBinary, args); }
 
 // Waits until the database holds at least n rows (or the process ends); false on timeout.
 bool WaitForRows(const std::string& db, long long n, pid_t pid) {
@@ -160,20 +148,8 @@ int MpiRankOf(pid_t pid) {
 
 TEST_F(Sweep, AnMpiRankThatDiesLosesOnlyItsRunInFlight) {
   const std::string path = db("rank.sqlite");
-  std::vector<std::string> args = {"--allow-run-as-root", "--oversubscribe", "-np", "3", testing::kBinary,
-                                   "sweep", spec_, "--db", path, "--mpi"};
-  std::vector<char*> argv;
-  std::string mpirun = "mpirun";
-  argv.push_back(mpirun.data());
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawnp(&pid, "mpirun", &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = Spawn("mpirun", {"--allow-run-as-root", "--oversubscribe", "-np", "3", testing::kBinary,
+                                     "sweep", spec_, "--db", path, "--mpi"});
   ASSERT_TRUE(WaitForRows(path, kRuns / 3, pid)) << "the MPI sweep ended before a third of its runs";
   // A worker (rank 1 or 2) is killed: Open MPI then ends the job.
   pid_t worker = -1;

@@ -4,11 +4,16 @@
 // containing one of the texts is not a crash (scripts/fuzz.sh never sets it).
 #pragma once
 
+#include <stdlib.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include "harness.h"
 
 namespace tl::fuzz {
 
@@ -34,6 +39,26 @@ inline void AbortOnViolation(const char* harness, const std::string& why) {
   }
   std::fprintf(stderr, "==%s== CONTRACT VIOLATION: %s\n", harness, why.c_str());
   std::abort();
+}
+
+// A fresh folder with the files inputs may name (WriteBaseDirFiles), made once and
+// removed at exit; aborts when it cannot be made (libFuzzer's initialization).
+inline const std::string& BaseDir(const char* harness) {
+  static const std::string* dir = [harness] {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "tl_fuzz_XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) {
+      std::fprintf(stderr, "%s: mkdtemp failed\n", harness);
+      std::abort();
+    }
+    const std::string* d = new std::string(tmpl);
+    WriteBaseDirFiles(*d);
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(BaseDir(""), ec);
+    });
+    return d;
+  }();
+  return *dir;
 }
 
 }  // namespace tl::fuzz

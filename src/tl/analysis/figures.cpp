@@ -1,5 +1,6 @@
 #include "tl/common/units.h"
 #include "tl/analysis/figures.h"
+#include "tl/analysis/plot_palette.h"
 
 #include <plplot/plstream.h>
 
@@ -17,12 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
-// Colour-map-0 of every figure, in FigureColour's order: a palette whose colours also differ
-// in grey level (the light blue of the true deck is well apart from black).
-constexpr PLINT kRed8[] = {255, 0, 31, 214, 44, 150, 230, 120};
-constexpr PLINT kGreen8[] = {255, 0, 119, 39, 160, 150, 120, 175};
-constexpr PLINT kBlue8[] = {255, 0, 180, 40, 44, 150, 0, 225};
 
 PLINT Col(FigureColour c) { return static_cast<PLINT>(c); }
 
@@ -250,7 +245,7 @@ std::string RenderFigure(const FigurePlan& fig, const std::vector<double>& t,
                                             : "pdfcairo");
     pls.sfnam(tmp.c_str());
     pls.spage(90.0, 90.0, fig.size.width_px, fig.size.height_px, 0, 0);
-    pls.scmap0(kRed8, kGreen8, kBlue8, 8);
+    pls.scmap0(kPaletteRed, kPaletteGreen, kPaletteBlue, 8);
     pls.init();
     pls.adv(0);
     pls.schr(0.0, 0.95);

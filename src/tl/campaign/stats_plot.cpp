@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "tl/analysis/plot_palette.h"
 #include "tl/campaign/stats.h"
 
 namespace tl {
@@ -18,11 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Colour-map-0 slots, the figures' palette (figures.cpp, FigureColour): white, black,
-// blue, red, green, grey, orange, light blue.
-constexpr PLINT kRed8[] = {255, 0, 31, 214, 44, 150, 230, 120};
-constexpr PLINT kGreen8[] = {255, 0, 119, 39, 160, 150, 120, 175};
-constexpr PLINT kBlue8[] = {255, 0, 180, 40, 44, 150, 0, 225};
+// Colour-map-0 slots of the figures' palette (tl/analysis/plot_palette.h).
 constexpr PLINT kWhite = 0, kBlack = 1, kBlue = 2, kGrey = 5;
 
 // Viridis at five stops, for colour map 1 (pass rate 0 .. 1).
@@ -307,7 +304,7 @@ void WriteStatsPlot(const StatsTable& t, const std::string& path) {
     pls.sdev(*format == StatsPlotFormat::kPng ? "pngcairo" : "svgcairo");
     pls.sfnam(tmp.c_str());
     pls.spage(90.0, 90.0, size.width_px, size.height_px, 0, 0);
-    pls.scmap0(kRed8, kGreen8, kBlue8, 8);
+    pls.scmap0(kPaletteRed, kPaletteGreen, kPaletteBlue, 8);
     pls.scmap1n(256);
     pls.scmap1l(true, 5, kStops, kViridisR, kViridisG, kViridisB, nullptr);
     pls.init();
