@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "png_image.h"
 #include "temp_dir.h"
 #include "tl/analysis/figures.h"
 #include "tl/analysis/report.h"
@@ -32,21 +33,8 @@ using tl::testing::RunCli;
 using tl::testing::TempDir;
 
 // A decoded PNG, 8-bit RGB.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-};
-
-bool DecodePng(const std::string& path, Image* img) {
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&png, path.c_str())) return false;
-  png.format = PNG_FORMAT_RGB;
-  img->width = static_cast<int>(png.width);
-  img->height = static_cast<int>(png.height);
-  img->rgb.resize(PNG_IMAGE_SIZE(png));
-  return png_image_finish_read(&png, nullptr, img->rgb.data(), 0, nullptr) != 0;
-}
+using tl::testing::DecodePng;
+using tl::testing::Image;
 
 // One `paper` run shared by the tests of this file.
 class PaperRun : public ::testing::Test {

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
+#include "png_image.h"
 #include "temp_dir.h"
 #include "tl/campaign/sqlite_db.h"
 #include "tl/campaign/stats.h"
@@ -352,30 +353,8 @@ TEST_F(Campaign, BadInputIsOneLineNamingTheFile) {
   }
 }
 
-// A decoded PNG, 8-bit RGB.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-  // Pixels within tol (each channel) of the colour.
-  int Count(int r, int g, int b, int tol) const {
-    int n = 0;
-    for (size_t i = 0; i + 2 < rgb.size(); i += 3) {
-      n += std::abs(rgb[i] - r) <= tol && std::abs(rgb[i + 1] - g) <= tol && std::abs(rgb[i + 2] - b) <= tol;
-    }
-    return n;
-  }
-};
-
-bool DecodePng(const std::string& path, Image* img) {
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&png, path.c_str())) return false;
-  png.format = PNG_FORMAT_RGB;
-  img->width = static_cast<int>(png.width);
-  img->height = static_cast<int>(png.height);
-  img->rgb.resize(PNG_IMAGE_SIZE(png));
-  return png_image_finish_read(&png, nullptr, img->rgb.data(), 0, nullptr) != 0;
-}
+using tl::testing::DecodePng;
+using tl::testing::Image;
 
 TEST_F(Campaign, HeatMapIsAPngColouredByPassRate) {
   const tl::StatsTable t = Stats({"ship.kind", "controller.model.Xu@scale"});
