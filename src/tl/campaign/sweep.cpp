@@ -117,7 +117,6 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
           std::lock_guard<std::mutex> lock(mu);
           if (!failed.exchange(true)) failure = e.what();
         }
-        cv.notify_one();
       }
       std::lock_guard<std::mutex> lock(mu);
       sim_s += busy;
@@ -126,12 +125,14 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
     });
   }
 
-  // The writer: one transaction per finished run, as it arrives.
+  // The writer: one transaction per finished run. It wakes every 50 ms (or when the
+  // workers are done) and stores what has finished since: a wake-up per run would cost
+  // the workers more CPU than the storing itself (~35 us a run).
   ProgressLine progress(opt.progress, out.total, out.skipped);
   std::string store_error;
   while (true) {
     std::unique_lock<std::mutex> lock(mu);
-    cv.wait_for(lock, std::chrono::milliseconds(250), [&] { return !finished.empty() || running == 0; });
+    cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return running == 0; });
     if (finished.empty() && running == 0) break;
     std::deque<RunRecord> batch;
     batch.swap(finished);
