@@ -2,7 +2,13 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <unistd.h>
 
+#include "tl/campaign/campaign.h"
+#include "tl/campaign/store.h"
+#include "tl/campaign/sweep.h"
 #include "tl/config/scenario.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
@@ -105,5 +111,53 @@ BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper, "paper")->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_measured, "paper-measured")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// Campaign throughput (issue 10): an in-process campaign of 60 s `paper-long` runs (the
+// autopilot's Ixx drawn within +-5%, so no two runs are alike) stored in a fresh SQLite
+// file each iteration, on Arg(0) worker threads. runs_per_s: runs over the wall time of
+// RunSweep; overhead: the share of the workers' time outside runs (SweepOutcome::overhead,
+// the mean over iterations). Real (wall) time: the workers run on other threads.
+constexpr long long kCampaignRuns = 200;
+const char* const kCampaignSpec =
+    "base: paper-long\n"
+    "set: {sim.duration_s: 60}\n"
+    "vary:\n"
+    "  controller.model.Ixx: {scale: {uniform: [0.95, 1.05]}}\n"
+    "seeds: 200\n"
+    "seed: 1\n";
+
+void RemoveDb(const std::string& db) {
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(db + suffix);
+}
+
+void BM_Campaign(benchmark::State& st) {
+  const tl::Campaign c(kCampaignSpec, "bench-campaign.yaml", "");
+  if (c.total_runs() != kCampaignRuns) st.SkipWithError("unexpected campaign size");
+  const std::string db = (std::filesystem::temp_directory_path() /
+                          ("tl_bench_campaign_" + std::to_string(::getpid()) + ".sqlite"))
+                             .string();
+  tl::SweepOptions opt;
+  opt.jobs = static_cast<int>(st.range(0));
+  double overhead_sum = 0.0;
+  long long runs = 0, not_ok = 0;
+  for (auto _ : st) {
+    st.PauseTiming();  // a fresh database: nothing to resume
+    RemoveDb(db);
+    auto store = std::make_unique<tl::CampaignStore>(db, c);
+    st.ResumeTiming();
+    const tl::SweepOutcome out = tl::RunSweep(c, store.get(), opt);
+    st.PauseTiming();
+    store.reset();
+    st.ResumeTiming();
+    overhead_sum += out.overhead();
+    runs += out.stored;
+    not_ok += out.not_ok;
+  }
+  RemoveDb(db);
+  if (not_ok > 0) st.SkipWithError("a run was not ok");
+  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  st.counters["overhead"] = st.iterations() ? overhead_sum / static_cast<double>(st.iterations()) : 0.0;
+}
+BENCHMARK(BM_Campaign)->Arg(1)->Arg(2)->ArgNames({"jobs"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
