@@ -160,4 +160,16 @@ void BM_Campaign(benchmark::State& st) {
 }
 BENCHMARK(BM_Campaign)->Arg(1)->Arg(2)->ArgNames({"jobs"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// What a campaign run costs besides the simulation: its plan and its scenario loaded from
+// the base's YAML with the run's overrides (Campaign::Execute does both before Simulate).
+void BM_CampaignLoadPlan(benchmark::State& st) {
+  const tl::Campaign c(kCampaignSpec, "bench-campaign.yaml", "");
+  long long i = 0;
+  for (auto _ : st) {
+    const tl::RunPlan p = c.Plan(i++ % kCampaignRuns);
+    benchmark::DoNotOptimize(c.LoadPlan(p));
+  }
+}
+BENCHMARK(BM_CampaignLoadPlan)->Unit(benchmark::kMicrosecond);
+
 }  // namespace

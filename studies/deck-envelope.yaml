@@ -11,9 +11,9 @@
 #   (the metrics over t >= 4 s); mode truth.
 # Note: a same_as target that names a list item is quoted in a flow mapping
 #   ({same_as: 'ship.multisine.roll[0].amp'}): '[' and ']' end a plain flow scalar.
-# Size: 7 amplitudes x 13 frequencies = 91 runs, 1 seed each (mode truth: nothing is drawn).
+# Size: 7 amplitudes x 15 frequencies = 105 runs, 1 seed each (mode truth: nothing is drawn).
 # Run:  build/tetherland sweep studies/deck-envelope.yaml --db /tmp/deck-envelope.sqlite --jobs 2
-#       build/tetherland stats /tmp/deck-envelope.sqlite --by 'ship.multisine.roll[0].freq_hz' --by 'ship.multisine.roll[0].amp' --bins 13
+#       build/tetherland stats /tmp/deck-envelope.sqlite --by 'ship.multisine.roll[0].freq_hz' --by 'ship.multisine.roll[0].amp' --bins 15
 # Time here: 4.8 s wall with --jobs 2 while others built (load average 8-10), 1 s of CPU
 #   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
 # Pass: the paper's bounds as the project states them (README "Headline results",
@@ -32,7 +32,7 @@ set:
 vary:
   ship.multisine.roll[0].amp: {grid: [0.0087266463, 0.0174532925, 0.0436332313, 0.0872664626, 0.1308996939, 0.1745329252, 0.2617993878]}
   ship.multisine.pitch[0].amp: {same_as: 'ship.multisine.roll[0].amp'}
-  ship.multisine.roll[0].freq_hz: {grid: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0, 1.25, 1.5]}
+  ship.multisine.roll[0].freq_hz: {grid: [0.05, 0.1, 0.15, 0.2, 0.225, 0.25, 0.275, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0, 1.25, 1.5]}
   ship.multisine.pitch[0].freq_hz: {same_as: 'ship.multisine.roll[0].freq_hz'}
   ship.multisine.heave[0].freq_hz: {same_as: 'ship.multisine.roll[0].freq_hz'}
 seeds: 1
