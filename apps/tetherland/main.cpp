@@ -10,6 +10,8 @@
 //   tetherland sweep SPEC --db FILE [--jobs N] [--keep-trajectories DIR] [--mpi]
 //                                           a campaign into SQLite, resumable
 //   tetherland replay FILE RUN [--out DIR]  one stored run again
+//   tetherland stats FILE [--by KEY [--by KEY2]] [--csv] [--plot FILE.png|svg]
+//                                           pass rates, percentiles, envelope plots
 // Exit status (README, "Exit status"): 0 the command was carried out (a run's outcome, ok
 // or diverged, is in summary.json); 2 bad input, one line on stderr naming the file, key
 // or line, and the output folder as it was; 3 the results could not be written (nothing
@@ -40,6 +42,7 @@
 #include "tl/campaign/campaign.h"
 #include "tl/campaign/store.h"
 #include "tl/campaign/sweep.h"
+#include "tl/campaign/stats.h"
 #include "tl/config/builtin_scenarios.h"
 #include "tl/config/scenario.h"
 #include "tl/sim/linearize.h"
@@ -259,9 +262,11 @@ int Sweep(const std::string& spec_path, const std::string& db, int jobs, const s
   } catch (const std::exception& e) {
     return Fail(kExitOutput, e.what());
   }
-  std::printf("sweep %s: %lld runs in %s: %lld stored now, %lld before, %lld not ok; %.3g s, %.1f runs/s\n",
+  std::printf("sweep %s: %lld runs in %s: %lld stored now, %lld before, %lld not ok; %.3g s, %.1f runs/s "
+              "on %d workers, %.1f%% of their time outside the simulations\n",
               tl::PrintableName(spec_path).c_str(), out.total, db.c_str(), out.stored, out.skipped, out.not_ok,
-              out.wall_s, out.wall_s > 0 ? static_cast<double>(out.stored) / out.wall_s : 0.0);
+              out.wall_s, out.wall_s > 0 ? static_cast<double>(out.stored) / out.wall_s : 0.0, out.workers,
+              100.0 * out.overhead());
   if (out.interrupted) {
     std::printf("interrupted: %lld of %lld runs stored; the same command resumes\n", out.skipped + out.stored,
                 out.total);
@@ -400,6 +405,28 @@ int Report(const std::string& dir) {
   return 0;
 }
 
+// Prints the pass rates and metric percentiles of a campaign database (tl::ComputeStats),
+// as a table or CSV (the run count then goes to stderr, so stdout is CSV only), and draws
+// the pass-rate plot when asked.
+int Stats(const std::string& db, const tl::StatsOptions& options, bool csv, const std::string& plot) {
+  try {
+    if (!plot.empty()) tl::CheckStatsPlotRequest(plot, options.by.size());
+    const tl::StatsTable table = tl::ComputeStats(db, options);
+    std::FILE* info = csv ? stderr : stdout;
+    std::fprintf(info, "%s\n", tl::StatsRunCountLine(table).c_str());
+    std::fputs((csv ? tl::StatsCsv(table) : tl::StatsText(table)).c_str(), stdout);
+    if (!plot.empty()) {
+      tl::WriteStatsPlot(table, plot);
+      std::fprintf(info, "wrote %s\n", plot.c_str());
+    }
+  } catch (const tl::StatsError& e) {
+    return Fail(kExitBadInput, e.what());
+  } catch (const tl::StatsOutputError& e) {
+    return Fail(kExitOutput, e.what());
+  }
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"tetherland: tethered helicopter landing on a moving deck (simulator and autopilot)"};
   app.require_subcommand(1);
@@ -454,6 +481,20 @@ int Main(int argc, char** argv) {
   replay->add_option("run", replay_run, "run_index of the run")->required();
   replay->add_option("--out", replay_out, "output folder (default: out/replay-RUN)");
 
+  std::string stats_db, stats_plot;
+  tl::StatsOptions stats_options;
+  bool stats_csv = false;
+  CLI::App* stats = app.add_subcommand("stats", "Pass rates and metric percentiles of a campaign database");
+  stats->add_option("results", stats_db, "a campaign's SQLite file (tetherland sweep)")->required();
+  stats->add_option("--by", stats_options.by, "bin by this varied column (at most twice: a table of pairs)")
+      ->expected(1)->take_all();
+  stats->add_option("--metric", stats_options.metrics, "a metric column to summarise (repeatable; "
+                    "default: the spec's pass bounds)")->take_all();
+  stats->add_option("--bins", stats_options.bins, "bins of a continuous column (default 10)")
+      ->check(CLI::Range(1, 1000));
+  stats->add_flag("--csv", stats_csv, "CSV (a header row, full precision) instead of a table");
+  stats->add_option("--plot", stats_plot, "draw the pass rate into FILE.png or FILE.svg (needs --by)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -487,6 +528,7 @@ int Main(int argc, char** argv) {
   if (*report) return Report(report_dir);
   if (*sweep) return Sweep(sweep_spec, sweep_db, sweep_jobs, sweep_keep, sweep_mpi);
   if (*replay) return Replay(replay_db, replay_run, replay_out);
+  if (*stats) return Stats(stats_db, stats_options, stats_csv, stats_plot);
   return Run(scenario, out_dir, sets);
 }
 
