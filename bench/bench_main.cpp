@@ -1,6 +1,7 @@
 // Speed of the hot paths and of a whole run. Run: build/tetherland_bench
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -171,5 +172,27 @@ void BM_CampaignLoadPlan(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_CampaignLoadPlan)->Unit(benchmark::kMicrosecond);
+
+// The campaign's runs one after another on this thread, no threads and no store:
+// outside_sim is the share of Execute's wall time outside the simulation loop (the plan,
+// the scenario's load, the summary and its metrics), the floor of the sweep's overhead.
+void BM_CampaignExecute(benchmark::State& st) {
+  const tl::Campaign c(kCampaignSpec, "bench-campaign.yaml", "");
+  double sim_s = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  long long runs = 0;
+  for (auto _ : st) {
+    for (long long i = 0; i < kCampaignRuns; ++i) {
+      const tl::RunRecord r = c.Execute(c.Plan(i));
+      if (r.status != "ok") st.SkipWithError("a run was not ok");
+      sim_s += r.sim_wall_s;
+      ++runs;
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  st.counters["outside_sim"] = wall_s > 0 ? 1.0 - sim_s / wall_s : 0.0;
+}
+BENCHMARK(BM_CampaignExecute)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
