@@ -14,8 +14,9 @@
 # Size: 7 amplitudes x 15 frequencies = 105 runs, 1 seed each (mode truth: nothing is drawn).
 # Run:  build/tetherland sweep studies/deck-envelope.yaml --db /tmp/deck-envelope.sqlite --jobs 2
 #       build/tetherland stats /tmp/deck-envelope.sqlite --by 'ship.multisine.roll[0].freq_hz' --by 'ship.multisine.roll[0].amp' --bins 15
-# Time here: 4.8 s wall with --jobs 2 while others built (load average 8-10), 1 s of CPU
-#   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
+# Time here: 0.56 s wall with --jobs 2 on a quiet machine (other processes used 4% of a core
+#   meanwhile), 1.08 s of CPU (21:45 UTC, this 2-core VM); 2.35 s at load average 5 while
+#   others built (21:10 UTC).
 # Pass: the paper's bounds as the project states them (README "Headline results",
 #   docs/results.md), over t >= 4 s (metrics.settle_s) against the true deck, on the true
 #   state: attitude error <= 0.5 deg per axis, |z - z_d| <= 1 cm, and the paper's

@@ -6,8 +6,9 @@
 # Size: 8 sensors x 5 latencies x 20 seeds = 800 runs.
 # Run:  build/tetherland sweep studies/latency-per-sensor.yaml --db /tmp/latency-per-sensor.sqlite --jobs 2
 #       build/tetherland stats /tmp/latency-per-sensor.sqlite --by grid_key --by grid_value
-# Time here: 9.1 s wall with --jobs 2 while others built (load average 8-10), 5.9 s of CPU
-#   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
+# Time here: 2.44 s wall with --jobs 2 on a quiet machine (other processes used 2% of a core
+#   meanwhile), 4.79 s of CPU (21:46 UTC, this 2-core VM); 7.86 s at load average 5 while
+#   others built (21:11 UTC).
 # Pass: the bounds the project states for measured runs (README "Headline results",
 #   docs/results.md), over t >= 4 s against the true deck: attitude error <= 1 deg per
 #   axis, |z - z_d| <= 3 cm; and the paper's excursions |x - x_S| <= 0.4 m,

@@ -10,8 +10,9 @@
 # Size: 6 latencies x 100 seeds = 600 runs (each latency its own seeds, as in noise.yaml).
 # Run:  build/tetherland sweep studies/latency.yaml --db /tmp/latency.sqlite --jobs 2
 #       build/tetherland stats /tmp/latency.sqlite --by sensing.ahrs_euler.latency_s
-# Time here: 7.7 s wall with --jobs 2 while others built (load average 8-10), 3.5 s of CPU
-#   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
+# Time here: 1.27 s wall with --jobs 2 on a quiet machine (other processes used 2% of a core
+#   meanwhile), 2.49 s of CPU (21:45 UTC, this 2-core VM); 4.23 s at load average 5 while
+#   others built (21:10 UTC).
 # Pass: the bounds the project states for measured runs (README "Headline results",
 #   docs/results.md), over t >= 4 s against the true deck: attitude error <= 1 deg per
 #   axis, |z - z_d| <= 3 cm; and the paper's excursions |x - x_S| <= 0.4 m,

@@ -10,8 +10,9 @@
 #   +-2% (Wilson 95%), and enough runs to bin it by the parameters that matter.
 # Run:  build/tetherland sweep studies/mismatch-joint.yaml --db /tmp/mismatch-joint.sqlite --jobs 2
 #       build/tetherland stats /tmp/mismatch-joint.sqlite
-# Time here: 49.8 s wall with --jobs 2 while others built (load average 8-10), 14.4 s of CPU
-#   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
+# Time here: 7.44 s wall with --jobs 2 on a quiet machine (other processes used 1% of a core
+#   meanwhile), 14.73 s of CPU (21:45 UTC, this 2-core VM); 19.31 s at load average 5 while
+#   others built (21:10 UTC).
 # Pass: the paper's bounds as the project states them (README "Headline results",
 #   docs/results.md), over t >= 4 s (metrics.settle_s) against the true deck, on the true
 #   state: attitude error <= 0.5 deg per axis, |z - z_d| <= 1 cm, and the paper's

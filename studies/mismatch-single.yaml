@@ -15,8 +15,9 @@
 #   the x1.0 point is the same run 27 times, once per parameter).
 # Run:  build/tetherland sweep studies/mismatch-single.yaml --db /tmp/mismatch-single.sqlite --jobs 2
 #       build/tetherland stats /tmp/mismatch-single.sqlite --by grid_key --by grid_value --bins 13
-# Time here: 10.1 s wall with --jobs 2 while others built (load average 8-10), 2.5 s of CPU
-#   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
+# Time here: 1.19 s wall with --jobs 2 on a quiet machine (other processes used 3% of a core
+#   meanwhile), 2.25 s of CPU (21:45 UTC, this 2-core VM); 3.92 s at load average 5 while
+#   others built (21:10 UTC).
 # Pass: the paper's bounds as the project states them (README "Headline results",
 #   docs/results.md), over t >= 4 s (metrics.settle_s) against the true deck, on the true
 #   state: attitude error <= 0.5 deg per axis, |z - z_d| <= 1 cm, and the paper's

@@ -9,8 +9,9 @@
 #   not compared on the same noise draws).
 # Run:  build/tetherland sweep studies/noise.yaml --db /tmp/noise.sqlite --jobs 2
 #       build/tetherland stats /tmp/noise.sqlite --by sensing.noise_scale
-# Time here: 20.7 s wall with --jobs 2 while others built (load average 8-10), 5.4 s of CPU
-#   (user time, /usr/bin/time; 20:42 UTC, 2-core VM)
+# Time here: 2.54 s wall with --jobs 2 on a quiet machine (other processes used 24% of a core
+#   meanwhile), 4.43 s of CPU (21:45 UTC, this 2-core VM); 8.26 s at load average 5 while
+#   others built (21:10 UTC).
 # Pass: the bounds the project states for measured runs (README "Headline results",
 #   docs/results.md), over t >= 4 s against the true deck: attitude error <= 1 deg per
 #   axis, |z - z_d| <= 3 cm; and the paper's excursions |x - x_S| <= 0.4 m,
