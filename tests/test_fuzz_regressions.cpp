@@ -2,9 +2,10 @@
 // every found input of tests/fuzz/regressions/<harness>/ goes through the harness's own
 // check (tests/fuzz/harness.h) in the normal test run. An input listed in
 // tests/fuzz/known_failures.txt is a known defect still to fix: it must still fail (an
-// entry that passes is an error, so the list only shrinks). An entry marked "sanitizer"
-// breaks the contract only under the sanitizers (scripts/fuzz.sh checks it there) and is
-// not run here.
+// entry that passes is an error, so the list only shrinks). An entry with a mark is
+// checked by scripts/fuzz.sh in the fuzz build and not run here: "sanitizer" (it breaks
+// the contract only under the sanitizers), "crash" (it kills the process, a stack
+// overflow), "timeout" (it runs past libFuzzer's -timeout or -rss_limit_mb).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -47,7 +48,7 @@ std::vector<fs::path> FilesIn(const fs::path& dir) {
   return files;
 }
 
-// known_failures.txt: "harness/file" -> marked "sanitizer" (only a sanitizer sees it).
+// known_failures.txt: "harness/file" -> marked (sanitizer, crash, timeout: fuzz.sh checks it).
 std::map<std::string, bool> KnownFailures() {
   std::map<std::string, bool> known;
   std::ifstream in(kFuzzDir / "known_failures.txt");
@@ -57,7 +58,7 @@ std::map<std::string, bool> KnownFailures() {
     std::string entry, mark;
     if (!(words >> entry)) continue;
     words >> mark;
-    known[entry] = mark == "sanitizer";
+    known[entry] = !mark.empty();
   }
   return known;
 }
@@ -65,13 +66,14 @@ std::map<std::string, bool> KnownFailures() {
 // Runs harness `name` on data; "" when the contract held.
 std::string Check(const std::string& name, const std::string& data, const std::string& base_dir) {
   if (name == "fuzz_scenario") return tl::fuzz::CheckScenario(data, base_dir);
+  if (name == "fuzz_sweep_spec") return tl::fuzz::CheckSweepSpec(data, base_dir);
   return tl::fuzz::CheckInputsCsv(data);
 }
 
 class FuzzReplay : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override { tl::fuzz::WriteBaseDirFiles(dir_.path()); }
-  TempDir dir_;  // base_dir of the scenario inputs, as the fuzz target has one
+  TempDir dir_;  // base_dir of the scenario and sweep spec inputs, as the fuzz targets have one
 };
 
 }  // namespace
@@ -92,7 +94,7 @@ TEST_P(FuzzReplay, FoundInputsMeetTheContractOrAreKnownFailures) {
   for (const fs::path& f : FilesIn(kFuzzDir / "regressions" / GetParam())) {
     const std::string entry = GetParam() + "/" + f.filename().string();
     const auto k = known.find(entry);
-    if (k != known.end() && k->second) continue;  // sanitizer-only: scripts/fuzz.sh
+    if (k != known.end() && k->second) continue;  // marked: scripts/fuzz.sh checks it
     const std::string why = Check(GetParam(), ReadFile(f), dir_.path().string());
     if (k == known.end()) {
       EXPECT_EQ(why, "") << f;
@@ -103,11 +105,12 @@ TEST_P(FuzzReplay, FoundInputsMeetTheContractOrAreKnownFailures) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Harness, FuzzReplay, ::testing::Values("fuzz_scenario", "fuzz_inputs_csv"));
+INSTANTIATE_TEST_SUITE_P(Harness, FuzzReplay,
+                         ::testing::Values("fuzz_scenario", "fuzz_inputs_csv", "fuzz_sweep_spec"));
 
 // Every entry of known_failures.txt names a file that exists.
 TEST(FuzzKnownFailures, EveryEntryNamesARegressionFile) {
-  for (const auto& [entry, sanitizer] : KnownFailures()) {
+  for (const auto& [entry, marked] : KnownFailures()) {
     EXPECT_TRUE(fs::is_regular_file(kFuzzDir / "regressions" / entry)) << entry;
   }
 }
@@ -140,6 +143,20 @@ TEST(FuzzContract, ScenarioCheckPassesAValidScenarioAndCatchesAForeignException)
   EXPECT_EQ(tl::fuzz::CheckScenario("open_loop:\n  inputs_csv: u.csv\n", dir.path().string()), "");
   // A refused scenario meets the contract by its one-line error.
   EXPECT_EQ(tl::fuzz::CheckScenario("sim:\n  duration_s: -1\n", dir.path().string()), "");
+}
+
+TEST(FuzzContract, SweepSpecCheckPassesValidSpecsAndOneLineErrors) {
+  TempDir dir;
+  tl::fuzz::WriteBaseDirFiles(dir.path());
+  const std::string d = dir.path().string();
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("seeds: 2\nvary:\n  helicopter.Xu: {grid: [-0.1, -0.2]}\n", d), "");
+  // The base scenarios of base_dir load, lists and all.
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("base: s.yaml\nvary:\n  ship.multisine.roll[1].amp: {uniform: [0, 0.1]}\n", d), "");
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("base: o.yaml\n", d), "");
+  // Refused specs meet the contract by their one-line error, the spec's or the base's.
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("seeds: 0\n", d), "");
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("base: u.csv\n", d), "");
+  EXPECT_EQ(tl::fuzz::CheckSweepSpec("vary: {a: [\n", d), "");
 }
 
 TEST(FuzzContract, CsvCheckPassesValidRowsAndOneLineErrors) {
