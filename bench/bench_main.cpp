@@ -1,8 +1,15 @@
 // Speed of the hot paths and of a whole run. Run: build/tetherland_bench
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <unistd.h>
 
+#include "tl/campaign/campaign.h"
+#include "tl/campaign/store.h"
+#include "tl/campaign/sweep.h"
 #include "tl/config/scenario.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
@@ -105,5 +112,87 @@ BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper, "paper")->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_measured, "paper-measured")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// Campaign throughput (issue 10): an in-process campaign of 60 s `paper-long` runs (the
+// autopilot's Ixx drawn within +-5%, so no two runs are alike) stored in a fresh SQLite
+// file each iteration, on Arg(0) worker threads. runs_per_s: runs over the wall time of
+// RunSweep; overhead: the share of the workers' time outside runs (SweepOutcome::overhead,
+// the mean over iterations). Real (wall) time: the workers run on other threads.
+constexpr long long kCampaignRuns = 200;
+const char* const kCampaignSpec =
+    "base: paper-long\n"
+    "set: {sim.duration_s: 60}\n"
+    "vary:\n"
+    "  controller.model.Ixx: {scale: {uniform: [0.95, 1.05]}}\n"
+    "seeds: 200\n"
+    "seed: 1\n";
+
+void RemoveDb(const std::string& db) {
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(db + suffix);
+}
+
+void BM_Campaign(benchmark::State& st) {
+  const tl::Campaign c(kCampaignSpec, "bench-campaign.yaml", "");
+  if (c.total_runs() != kCampaignRuns) st.SkipWithError("unexpected campaign size");
+  const std::string db = (std::filesystem::temp_directory_path() /
+                          ("tl_bench_campaign_" + std::to_string(::getpid()) + ".sqlite"))
+                             .string();
+  tl::SweepOptions opt;
+  opt.jobs = static_cast<int>(st.range(0));
+  double overhead_sum = 0.0;
+  long long runs = 0, not_ok = 0;
+  for (auto _ : st) {
+    st.PauseTiming();  // a fresh database: nothing to resume
+    RemoveDb(db);
+    auto store = std::make_unique<tl::CampaignStore>(db, c);
+    st.ResumeTiming();
+    const tl::SweepOutcome out = tl::RunSweep(c, store.get(), opt);
+    st.PauseTiming();
+    store.reset();
+    st.ResumeTiming();
+    overhead_sum += out.overhead();
+    runs += out.stored;
+    not_ok += out.not_ok;
+  }
+  RemoveDb(db);
+  if (not_ok > 0) st.SkipWithError("a run was not ok");
+  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  st.counters["overhead"] = st.iterations() ? overhead_sum / static_cast<double>(st.iterations()) : 0.0;
+}
+BENCHMARK(BM_Campaign)->Arg(1)->Arg(2)->ArgNames({"jobs"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What a campaign run costs besides the simulation: its plan and its scenario loaded from
+// the base's YAML with the run's overrides (Campaign::Execute does both before Simulate).
+void BM_CampaignLoadPlan(benchmark::State& st) {
+  const tl::Campaign c(kCampaignSpec, "bench-campaign.yaml", "");
+  long long i = 0;
+  for (auto _ : st) {
+    const tl::RunPlan p = c.Plan(i++ % kCampaignRuns);
+    benchmark::DoNotOptimize(c.LoadPlan(p));
+  }
+}
+BENCHMARK(BM_CampaignLoadPlan)->Unit(benchmark::kMicrosecond);
+
+// The campaign's runs one after another on this thread, no threads and no store:
+// outside_sim is the share of Execute's wall time outside the simulation loop (the plan,
+// the scenario's load, the summary and its metrics), the floor of the sweep's overhead.
+void BM_CampaignExecute(benchmark::State& st) {
+  const tl::Campaign c(kCampaignSpec, "bench-campaign.yaml", "");
+  double sim_s = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  long long runs = 0;
+  for (auto _ : st) {
+    for (long long i = 0; i < kCampaignRuns; ++i) {
+      const tl::RunRecord r = c.Execute(c.Plan(i));
+      if (r.status != "ok") st.SkipWithError("a run was not ok");
+      sim_s += r.sim_wall_s;
+      ++runs;
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  st.counters["outside_sim"] = wall_s > 0 ? 1.0 - sim_s / wall_s : 0.0;
+}
+BENCHMARK(BM_CampaignExecute)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
