@@ -174,6 +174,26 @@ TEST(CampaignSpec, OneAtATimeGridMovesOneKeyWithTheOthersAtBase) {
   EXPECT_EQ(Value(p3, c, "controller.model.Xu@scale"), 1.0);
 }
 
+TEST(CampaignSpec, SameAsOffTheActiveGridEntryKeepsItsOwnBaseValue) {
+  // Found by the studies: the column took the target's base value while the run flew
+  // the key's own.
+  const Campaign c = Make(
+      "grid_mode: one_at_a_time\nset:\n  ship.kind: multisine\n"
+      "  ship.multisine.roll: [{amp: 0.1, freq_hz: 0.5, phase_rad: 0}]\n"
+      "  ship.multisine.pitch: [{amp: 0.05, freq_hz: 0.5, phase_rad: 0}]\n"
+      "vary:\n  ship.multisine.roll[0].amp: {grid: [0.2]}\n"
+      "  'ship.multisine.pitch[0].amp': {same_as: 'ship.multisine.roll[0].amp'}\n"
+      "  controller.h_d_m: {grid: [2.5]}\n");
+  ASSERT_EQ(c.total_runs(), 2);
+  for (long long i : {0LL, 1LL}) {
+    const RunPlan p = c.Plan(i);
+    const Scenario s = c.LoadPlan(p);
+    EXPECT_EQ(Value(p, c, "ship.multisine.pitch[0].amp"), s.ship.terms[4][0].amp) << "run " << i;
+  }
+  EXPECT_EQ(c.LoadPlan(c.Plan(1)).ship.terms[4][0].amp, 0.05);
+  EXPECT_EQ(c.LoadPlan(c.Plan(0)).ship.terms[4][0].amp, 0.2);
+}
+
 TEST(CampaignSpec, ListItemKeysAndSetSections) {
   const Campaign c = Make(
       "set:\n  ship.kind: multisine\n  ship.multisine.roll: [{amp: 0.05, freq_hz: 0.2, phase_rad: 0}]\n"

@@ -262,7 +262,7 @@ int Sweep(const std::string& spec_path, const std::string& db, int jobs, const s
   } catch (const std::exception& e) {
     return Fail(kExitOutput, e.what());
   }
-  std::printf("sweep %s: %lld runs in %s: %lld stored now, %lld before, %lld not ok; %.3g s, %.1f runs/s "
+  std::printf("sweep %s: %lld runs in %s: %lld stored now, %lld before; of those stored now %lld not ok; %.3g s, %.1f runs/s "
               "on %d workers, %.1f%% of their time outside the simulations\n",
               tl::PrintableName(spec_path).c_str(), out.total, db.c_str(), out.stored, out.skipped, out.not_ok,
               out.wall_s, out.wall_s > 0 ? static_cast<double>(out.stored) / out.wall_s : 0.0, out.workers,

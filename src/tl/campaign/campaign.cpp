@@ -606,9 +606,16 @@ RunPlan Campaign::Plan(long long run_index) const {
     if (e.dist != DistKind::kSameAs) continue;
     const size_t t = static_cast<size_t>(
         std::find_if(vary_.begin(), vary_.end(), [&](const VaryEntry& o) { return o.key == e.same_as; }) - vary_.begin());
+    if (text[t].empty()) {
+      // The target is at its base value (off a one-at-a-time grid's active entry), so this
+      // key keeps its own.
+      for (double v : e.base) cols[k].push_back(ColumnValue::Number(v));
+      if (!e.numeric) cols[k].push_back(ColumnValue());
+      continue;
+    }
     cols[k] = cols[t];
     if (vary_[t].scale) cols[k].erase(cols[k].begin());  // the factor is the target's column
-    if (!text[t].empty()) p.overrides.push_back(e.key + "=" + text[t]);
+    p.overrides.push_back(e.key + "=" + text[t]);
   }
   for (const auto& c : cols) p.values.insert(p.values.end(), c.begin(), c.end());
 
