@@ -118,7 +118,7 @@ StatsKey BinKey(const std::string& name, const std::vector<KeyValue>& values, in
       std::map<double, std::size_t> at;
       for (double d : distinct) {
         at[d] = key.bins.size();
-        key.bins.push_back({StatsBin::Kind::kNumber, "", d, 0.0, 0.0, Shortest(d), Shortest(d)});
+        key.bins.push_back({StatsBin::Kind::kNumber, "", d, 0.0, 0.0, Shortest(d), Format("%.6g", d)});
       }
       for (std::size_t i = 0; i < values.size(); ++i) {
         if (!values[i].null) (*index)[i] = at[values[i].number];

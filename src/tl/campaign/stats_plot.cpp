@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -41,6 +42,18 @@ std::string Format(const char* fmt, double v) {
   return buf;
 }
 
+// The width of a bin label (drawn at 0.85 of the character size) in character heights of
+// the default size, as measured on the rendered figures: digits ~0.72, '.' ~0.35, other
+// glyphs ~0.62.
+double LabelWidthCh(const std::string& s) {
+  double w = 0.0;
+  for (char c : s) {
+    if ((c & 0xC0) == 0x80) continue;  // a UTF-8 continuation byte
+    w += std::isdigit(static_cast<unsigned char>(c)) ? 0.72 : c == '.' ? 0.35 : 0.62;
+  }
+  return w;
+}
+
 // Page geometry: the character height as a fraction of the page's width and height.
 struct Page {
   double ch_x, ch_y;
@@ -63,9 +76,13 @@ struct BinLabelLayout {
 };
 BinLabelLayout LayOutBinLabels(const Page& page, const StatsKey& key, double frame_w) {
   std::size_t longest = 0;
-  for (const StatsBin& b : key.bins) longest = std::max(longest, Glyphs(b.short_label));
+  double widest_ch = 0.0;
+  for (const StatsBin& b : key.bins) {
+    longest = std::max(longest, Glyphs(b.short_label));
+    widest_ch = std::max(widest_ch, LabelWidthCh(b.short_label));
+  }
   const bool vertical = page.TextWidth(longest, 0.85) > 0.9 * frame_w / static_cast<double>(key.bins.size());
-  return {vertical, vertical ? 1.4 + 0.6 * 0.85 * static_cast<double>(longest) : 2.5};
+  return {vertical, vertical ? 1.2 + widest_ch : 2.5};
 }
 
 // Labels of bins at world positions 0 .. n-1 under the frame [x0, x1] (page fractions).
@@ -107,22 +124,25 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
   const std::size_t nx = kx.bins.size(), ny = ky.bins.size();
   const double top = Heading(pls, page, "Pass rate by " + kx.name + " and " + ky.name,
                              StatsRunCountLine(t) + "; cells: pass rate, passes/runs");
-  std::size_t y_glyphs = 0;
-  for (const StatsBin& b : ky.bins) y_glyphs = std::max(y_glyphs, Glyphs(b.short_label));
-  const double left = page.TextWidth(y_glyphs, 0.85) + 3.5 * page.ch_x;
+  double y_label_ch = 0.0;
+  for (const StatsBin& b : ky.bins) y_label_ch = std::max(y_label_ch, LabelWidthCh(b.short_label));
+  // The y labels end 0.7 character heights left of the frame; the axis title stands clear
+  // of the widest.
+  const double y_title_ch = 0.7 + y_label_ch + 1.3;
+  const double left = (y_title_ch + 1.0) * page.ch_x;
   const double right = 1.0 - 9.0 * page.ch_x;  // the colour bar and its labels
   const double bar_w = 1.6 * page.ch_x;
   const double x0 = left, x1 = right - bar_w - 2.0 * page.ch_x;
   // The bottom margin fits the x labels (vertical ones are longer) and the axis title.
   const BinLabelLayout x_labels = LayOutBinLabels(page, kx, x1 - x0);
-  const double y0 = (x_labels.room_ch + 2.8) * page.ch_y, y1 = top;
+  const double y0 = (x_labels.room_ch + 3.2) * page.ch_y, y1 = top;
 
   pls.vpor(x0, x1, y0, y1);
   pls.wind(-0.5, static_cast<double>(nx) - 0.5, -0.5, static_cast<double>(ny) - 0.5);
   // Annotation size: two short lines must fit a cell.
   const double cell_w_px = (x1 - x0) * size.width_px / static_cast<double>(nx);
   const double cell_h_px = (y1 - y0) * size.height_px / static_cast<double>(ny);
-  const double k = std::clamp(std::min(cell_w_px / 70.0, cell_h_px / 40.0), 0.35, 0.9);
+  const double k = std::clamp(std::min(cell_w_px / 70.0, cell_h_px / 60.0), 0.35, 0.9);
   for (const StatsRow& r : t.rows) {
     const double x = static_cast<double>(r.bin[0]), y = static_cast<double>(r.bin[1]);
     if (r.runs > 0) {
@@ -135,8 +155,8 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
     pls.schr(0.0, 0.95 * k);
     const std::string rate = r.runs > 0 ? Format("%.2f", r.pass_rate) : "-";
     const std::string count = std::to_string(r.passes) + "/" + std::to_string(r.runs);
-    pls.ptex(x, y + 0.12, 1.0, 0.0, 0.5, rate.c_str());
-    pls.ptex(x, y - 0.22, 1.0, 0.0, 0.5, count.c_str());
+    pls.ptex(x, y + 0.14, 1.0, 0.0, 0.5, rate.c_str());
+    pls.ptex(x, y - 0.30, 1.0, 0.0, 0.5, count.c_str());
   }
   pls.schr(0.0, 0.95);
   // Cell borders in grey, the frame in black, bin labels, axis titles.
@@ -153,8 +173,8 @@ void DrawHeatMap(plstream& pls, const Page& page, const StatsTable& t, const Sta
     pls.mtex("lv", 0.7, (static_cast<double>(j) + 0.5) / static_cast<double>(ny), 1.0, ky.bins[j].short_label.c_str());
   }
   pls.schr(0.0, 0.95);
-  pls.mtex("b", x_labels.room_ch + 1.6, 0.5, 0.5, AxisTitle(kx).c_str());
-  pls.mtex("l", page.TextWidth(y_glyphs, 0.85) / page.ch_x / 0.55 + 1.6, 0.5, 0.5, AxisTitle(ky).c_str());
+  pls.mtex("b", x_labels.room_ch + 2.0, 0.5, 0.5, AxisTitle(kx).c_str());
+  pls.mtex("l", y_title_ch, 0.5, 0.5, AxisTitle(ky).c_str());
 
   // The colour bar: pass rate 0 .. 1 in 100 bands, labelled on its right.
   pls.vpor(right - bar_w, right, y0, y1);
@@ -204,7 +224,7 @@ void DrawCurve(plstream& pls, const Page& page, const StatsTable& t) {
   // Numeric bins have a numeric axis; others their labels (vertical when long).
   const BinLabelLayout x_labels =
       numeric ? BinLabelLayout{false, 2.5} : LayOutBinLabels(page, key, x1 - x0);
-  const double y0 = (x_labels.room_ch + 2.8) * page.ch_y, y1 = top;
+  const double y0 = (x_labels.room_ch + 3.2) * page.ch_y, y1 = top;
   pls.vpor(x0, x1, y0, y1);
   pls.wind(key.continuous ? xlo : xlo - pad, key.continuous ? xhi : xhi + pad, -0.04, 1.08);
 
@@ -216,7 +236,7 @@ void DrawCurve(plstream& pls, const Page& page, const StatsTable& t) {
   pls.width(1.0);
   pls.box(numeric ? "bcnst" : "bc", 0, 0, "bcnstv", 0.2, 2);
   if (!numeric) DrawBinLabels(pls, key, x_labels);
-  pls.mtex("b", x_labels.room_ch + 1.6, 0.5, 0.5, AxisTitle(key).c_str());
+  pls.mtex("b", x_labels.room_ch + 2.0, 0.5, 0.5, AxisTitle(key).c_str());
   pls.mtex("l", 4.0, 0.5, 0.5, "pass rate");
 
   // A continuous key's bin edges, faint, so a point reads as its bin.
