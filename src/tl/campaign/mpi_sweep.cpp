@@ -110,34 +110,50 @@ SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const Sw
   out.skipped = out.total - static_cast<long long>(todo.size());
   ProgressLine progress(opt.progress, out.total, out.skipped);
   const double t0 = Now();
+  // Each worker holds up to kAhead runs, so the next one is there when it finishes one
+  // and it never waits for rank 0's reply. A worker is told to stop once it holds none
+  // and none is left (or the sweep stops); MPI keeps a pair's messages in order, so it
+  // runs what it holds first.
+  constexpr int kAhead = 2;
+  std::vector<int> held(static_cast<size_t>(size), 0);
+  std::vector<bool> stopped(static_cast<size_t>(size), false);
   size_t next = 0;
   int active = size - 1;
   std::string error;
+  const auto top_up = [&](int w) {
+    const bool stopping = !error.empty() || (opt.stop && opt.stop->load());
+    while (!stopping && held[w] < kAhead && next < todo.size()) {
+      SendText(std::to_string(todo[next++]), w, kWork);
+      ++held[w];
+    }
+    if (held[w] == 0 && !stopped[w]) {
+      SendText("", w, kStop);
+      stopped[w] = true;
+      --active;
+    }
+  };
   while (active > 0) {
     int tag = 0, from = 0;
     const std::string msg = ReceiveText(MPI_ANY_SOURCE, &tag, &from);
     if (tag == kHello && msg != identity && error.empty()) {
       error = "MPI rank " + std::to_string(from) + " loaded another campaign (its spec or base scenario differs)";
     }
-    if (tag == kResult && error.empty()) {
-      try {
-        const RunRecord r = RecordFromWire(c, msg);
-        store->Insert(r);
-        out.sim_s += r.sim_wall_s;
-        ++out.stored;
-        if (r.status != "ok") ++out.not_ok;
-      } catch (const std::exception& e) {
-        error = e.what();
+    if (tag == kResult) {
+      --held[from];
+      if (error.empty()) {
+        try {
+          const RunRecord r = RecordFromWire(c, msg);
+          store->Insert(r);
+          out.sim_s += r.sim_wall_s;
+          ++out.stored;
+          if (r.status != "ok") ++out.not_ok;
+        } catch (const std::exception& e) {
+          error = e.what();
+        }
       }
       progress.Update(out.stored, out.not_ok);
     }
-    const bool stop = !error.empty() || (opt.stop && opt.stop->load()) || next >= todo.size();
-    if (stop) {
-      SendText("", from, kStop);
-      --active;
-    } else {
-      SendText(std::to_string(todo[next++]), from, kWork);
-    }
+    top_up(from);
   }
   progress.Update(out.stored, out.not_ok, true);
   out.wall_s = Now() - t0;
