@@ -3,7 +3,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <filesystem>
 #include <mutex>
 #include <thread>
@@ -91,10 +90,11 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
   out.workers = std::min<int>(jobs, std::max<int>(1, static_cast<int>(todo.size())));
   const double t0 = Now();
 
-  // Workers take the next index, run it, and queue the record for the writer (this thread).
-  std::mutex mu;
+  // Workers take the next index, run it, and store it themselves, one at a time under
+  // the store's mutex (one transaction a run, ~35 us): a writer thread of its own would
+  // be a third thread on two cores, and its wake-ups cost the workers more than storing.
+  std::mutex mu;  // the store, the counters and the first failure
   std::condition_variable cv;
-  std::deque<RunRecord> finished;
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   std::string failure;
@@ -109,10 +109,13 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
         const size_t k = next.fetch_add(1);
         if (k >= todo.size()) break;
         try {
-          RunRecord r = ExecuteKeeping(c, c.Plan(todo[k]), opt.keep_dir);
+          const RunRecord r = ExecuteKeeping(c, c.Plan(todo[k]), opt.keep_dir);
           busy += r.sim_wall_s;
           std::lock_guard<std::mutex> lock(mu);
-          finished.push_back(std::move(r));
+          if (failed.load()) break;
+          store->Insert(r);
+          ++out.stored;
+          if (r.status != "ok") ++out.not_ok;
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(mu);
           if (!failed.exchange(true)) failure = e.what();
@@ -125,37 +128,19 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
     });
   }
 
-  // The writer: one transaction per finished run. It wakes every 50 ms (or when the
-  // workers are done) and stores what has finished since: a wake-up per run would cost
-  // the workers more CPU than the storing itself (~35 us a run).
+  // This thread draws the progress line until the workers are done.
   ProgressLine progress(opt.progress, out.total, out.skipped);
-  std::string store_error;
-  while (true) {
+  {
     std::unique_lock<std::mutex> lock(mu);
-    cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return running == 0; });
-    if (finished.empty() && running == 0) break;
-    std::deque<RunRecord> batch;
-    batch.swap(finished);
-    lock.unlock();
-    for (const RunRecord& r : batch) {
-      if (!store_error.empty()) break;
-      try {
-        store->Insert(r);
-        ++out.stored;
-        if (r.status != "ok") ++out.not_ok;
-      } catch (const std::exception& e) {
-        store_error = e.what();
-        failed = true;
-      }
+    while (!cv.wait_for(lock, std::chrono::milliseconds(250), [&] { return running == 0; })) {
+      progress.Update(out.stored, out.not_ok);
     }
-    progress.Update(out.stored, out.not_ok);
   }
   for (std::thread& t : threads) t.join();
   progress.Update(out.stored, out.not_ok, true);
   out.wall_s = Now() - t0;
   out.sim_s = sim_s;
   out.interrupted = opt.stop && opt.stop->load() && out.skipped + out.stored < out.total;
-  if (!store_error.empty()) throw std::runtime_error(store_error);
   if (!failure.empty()) throw std::runtime_error(failure);
   return out;
 }
