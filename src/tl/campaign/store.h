@@ -6,7 +6,8 @@
 //             equal campaigns give equal tables
 //   runs_pass runs and `pass`: 1 when status is ok and every bound of the spec's pass holds
 // Opening an existing database checks that it holds the same campaign; the finished runs
-// are then skipped (resume). One writer: the sweep's main thread, or MPI rank 0.
+// are then skipped (resume). One connection, used by one thread at a time: the sweep's
+// workers under a mutex, or MPI rank 0.
 #pragma once
 
 #include <memory>

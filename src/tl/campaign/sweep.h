@@ -1,7 +1,7 @@
 // Running a campaign: the runs not yet stored, on worker threads (each with its own
-// simulator and scenario; nothing mutable is shared) or over MPI ranks, each finished run
-// committed by one writer as it arrives. Results never depend on scheduling: run i is
-// made from (campaign seed, i) alone.
+// simulator and scenario; the only thing they share is the store, under a mutex) or over
+// MPI ranks, each finished run committed in its own transaction as it finishes. Results
+// never depend on scheduling: run i is made from (campaign seed, i) alone.
 #pragma once
 
 #include <atomic>
