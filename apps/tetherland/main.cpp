@@ -295,8 +295,6 @@ int Replay(const std::string& db, long long run_index, std::string out_dir) {
     }
     plan = campaign->Plan(run_index);
     s = campaign->LoadPlan(plan);
-  } catch (const tl::SqliteError& e) {
-    return Fail(kExitBadInput, e.what());
   } catch (const std::exception& e) {
     return Fail(kExitBadInput, e.what());
   }

@@ -1,6 +1,6 @@
-// The MPI campaign (Open MPI): rank 0 owns the database and hands out run indices; the
-// other ranks run them and send each record back, asking for the next. A rank that dies
-// loses only the run it held, which the next resume redoes.
+// The MPI campaign (Open MPI): rank 0 owns the database and hands out run indices, two
+// ahead at each worker; the other ranks run them and send each record back. A rank that
+// dies loses only the runs it held, which the next resume redoes.
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -38,10 +38,6 @@ std::string ReceiveText(int source, int* tag, int* from) {
   *tag = st.MPI_TAG;
   *from = st.MPI_SOURCE;
   return s;
-}
-
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -91,7 +87,7 @@ SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const Sw
       int tag = 0, from = 0;
       const std::string msg = ReceiveText(0, &tag, &from);
       if (tag != kWork) break;
-      const RunRecord r = c.Execute(c.Plan(std::stoll(msg)), nullptr, true);
+      const RunRecord r = c.Execute(c.Plan(std::stoll(msg)));
       SendText(RecordToWire(r), 0, kResult);
     }
     return {};
@@ -102,14 +98,10 @@ SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const Sw
   SweepOutcome out;
   out.total = c.total_runs();
   out.workers = size - 1;
-  const std::set<long long> done = store->Done();
-  std::vector<long long> todo;
-  for (long long i = 0; i < c.total_runs(); ++i) {
-    if (!done.count(i)) todo.push_back(i);
-  }
+  const std::vector<long long> todo = store->Missing(c.total_runs());
   out.skipped = out.total - static_cast<long long>(todo.size());
   ProgressLine progress(opt.progress, out.total, out.skipped);
-  const double t0 = Now();
+  const double t0 = SteadySeconds();
   // Each worker holds up to kAhead runs, so the next one is there when it finishes one
   // and it never waits for rank 0's reply. A worker is told to stop once it holds none
   // and none is left (or the sweep stops); MPI keeps a pair's messages in order, so it
@@ -156,7 +148,7 @@ SweepOutcome RunSweepMpi(const Campaign& c, const std::string& db_path, const Sw
     top_up(from);
   }
   progress.Update(out.stored, out.not_ok, true);
-  out.wall_s = Now() - t0;
+  out.wall_s = SteadySeconds() - t0;
   out.interrupted = opt.stop && opt.stop->load() && out.skipped + out.stored < out.total;
   if (!error.empty()) throw std::runtime_error(error);
   return out;

@@ -1,5 +1,6 @@
 #include "tl/campaign/store.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -119,11 +120,17 @@ void CampaignStore::Prepare() {
   insert_ = std::make_unique<SqliteStmt>(db_->Prepare(sql + ") VALUES (" + qs + ")"));
 }
 
-std::set<long long> CampaignStore::Done() {
-  std::set<long long> done;
-  SqliteStmt q = db_->Prepare("SELECT run_index FROM runs");
-  while (q.Step()) done.insert(q.ColumnInt(0));
-  return done;
+std::vector<long long> CampaignStore::Missing(long long total_runs) {
+  std::vector<long long> missing;
+  SqliteStmt q = db_->Prepare("SELECT run_index FROM runs ORDER BY run_index");
+  long long next = 0;
+  while (q.Step()) {
+    const long long stored = q.ColumnInt(0);
+    for (; next < stored && next < total_runs; ++next) missing.push_back(next);
+    next = std::max(next, stored + 1);
+  }
+  for (; next < total_runs; ++next) missing.push_back(next);
+  return missing;
 }
 
 long long CampaignStore::count() {

@@ -11,7 +11,6 @@
 #pragma once
 
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -31,8 +30,8 @@ class CampaignStore {
   // Opens path, or creates it with the tables when it does not exist. Throws
   // StoreMismatch when it holds another campaign, SqliteError when it cannot be used.
   CampaignStore(const std::string& path, const Campaign& c);
-  // The finished runs' indices.
-  std::set<long long> Done();
+  // The indices in [0, total_runs) not stored yet, ascending (what a sweep has left to do).
+  std::vector<long long> Missing(long long total_runs);
   // Stores one finished run in its own transaction (a metric not yet a column becomes one).
   void Insert(const RunRecord& r);
   long long count();

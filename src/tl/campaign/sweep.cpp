@@ -1,23 +1,19 @@
 #include "tl/campaign/sweep.h"
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "tl/sim/simulator.h"
-
 namespace tl {
 namespace {
-
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // Runs a plan, keeping its trajectory and summary under keep_dir when asked.
 RunRecord ExecuteKeeping(const Campaign& c, const RunPlan& plan, const std::string& keep_dir) {
@@ -38,11 +34,11 @@ RunRecord ExecuteKeeping(const Campaign& c, const RunPlan& plan, const std::stri
 }  // namespace
 
 ProgressLine::ProgressLine(bool enabled, long long total, long long skipped)
-    : enabled_(enabled), total_(total), skipped_(skipped), start_s_(Now()) {}
+    : enabled_(enabled), total_(total), skipped_(skipped), start_s_(SteadySeconds()) {}
 
 void ProgressLine::Update(long long done, long long not_ok, bool final) {
   if (!enabled_) return;
-  const double t = Now();
+  const double t = SteadySeconds();
   if (!final && t - last_s_ < 0.25) return;  // at most four redraws a second
   last_s_ = t;
   const double rate = t > start_s_ ? static_cast<double>(done) / (t - start_s_) : 0.0;
@@ -55,13 +51,20 @@ void ProgressLine::Update(long long done, long long not_ok, bool final) {
 }
 
 std::string RecordToWire(const RunRecord& r) {
+  // The metrics as [name, value] pairs; NaN (no value) as null. JSON numbers read back
+  // as the same double (nlohmann writes the shortest text that round-trips).
+  nlohmann::json metrics = nlohmann::json::array();
+  for (const auto& [name, v] : r.metrics) {
+    metrics.push_back({name, std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v)});
+  }
   return nlohmann::json{{"run_index", r.run_index}, {"status", r.status}, {"reason", r.reason},
-                        {"summary", r.summary_json}}
+                        {"sim_wall_s", r.sim_wall_s}, {"metrics", metrics}}
       .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 RunRecord RecordFromWire(const Campaign& c, const std::string& wire) {
   const nlohmann::json j = nlohmann::json::parse(wire);
+  // The seed and the values are the plan's: rank 0 makes them again from the index.
   const RunPlan plan = c.Plan(j.at("run_index").get<long long>());
   RunRecord r;
   r.run_index = plan.run_index;
@@ -69,10 +72,10 @@ RunRecord RecordFromWire(const Campaign& c, const std::string& wire) {
   r.values = plan.values;
   r.status = j.at("status").get<std::string>();
   r.reason = j.at("reason").get<std::string>();
-  r.summary_json = j.at("summary").get<std::string>();
-  if (!r.summary_json.empty()) {
-    r.metrics = FlattenSummaryMetrics(r.summary_json);
-    r.sim_wall_s = nlohmann::json::parse(r.summary_json).value("wall_time_s", 0.0);
+  r.sim_wall_s = j.at("sim_wall_s").get<double>();
+  for (const nlohmann::json& m : j.at("metrics")) {
+    r.metrics.emplace_back(m.at(0).get<std::string>(),
+                           m.at(1).is_null() ? std::numeric_limits<double>::quiet_NaN() : m.at(1).get<double>());
   }
   return r;
 }
@@ -80,15 +83,11 @@ RunRecord RecordFromWire(const Campaign& c, const std::string& wire) {
 SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOptions& opt) {
   SweepOutcome out;
   out.total = c.total_runs();
-  const std::set<long long> done = store->Done();
-  std::vector<long long> todo;
-  for (long long i = 0; i < c.total_runs(); ++i) {
-    if (!done.count(i)) todo.push_back(i);
-  }
+  const std::vector<long long> todo = store->Missing(c.total_runs());
   out.skipped = out.total - static_cast<long long>(todo.size());
   const int jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
   out.workers = std::min<int>(jobs, std::max<int>(1, static_cast<int>(todo.size())));
-  const double t0 = Now();
+  const double t0 = SteadySeconds();
 
   // Workers take the next index, run it, and store it themselves, one at a time under
   // the store's mutex (one transaction a run, ~35 us): a writer thread of its own would
@@ -138,7 +137,7 @@ SweepOutcome RunSweep(const Campaign& c, CampaignStore* store, const SweepOption
   }
   for (std::thread& t : threads) t.join();
   progress.Update(out.stored, out.not_ok, true);
-  out.wall_s = Now() - t0;
+  out.wall_s = SteadySeconds() - t0;
   out.sim_s = sim_s;
   out.interrupted = opt.stop && opt.stop->load() && out.skipped + out.stored < out.total;
   if (!failure.empty()) throw std::runtime_error(failure);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <string>
 
 #include "tl/campaign/campaign.h"
@@ -59,6 +60,11 @@ class MpiSession {
   int rank_ = 0, size_ = 1;
 };
 
+// Seconds on the steady clock (a sweep's wall time and rate).
+inline double SteadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // The progress line: "123/2000 runs  85.2 runs/s  ETA 0:22  3 not ok".
 class ProgressLine {
  public:
@@ -71,8 +77,9 @@ class ProgressLine {
   double start_s_, last_s_ = -1.0;
 };
 
-// A finished run's record made again from its summary (what an MPI worker sends).
-RunRecord RecordFromWire(const Campaign& c, const std::string& wire);
+// A finished run's record as an MPI worker sends it (index, status, reason, metrics), and
+// made again on rank 0 (seed and values from the campaign's plan of that index).
 std::string RecordToWire(const RunRecord& r);
+RunRecord RecordFromWire(const Campaign& c, const std::string& wire);
 
 }  // namespace tl
