@@ -95,6 +95,63 @@ TEST(TruthPlant, TheElasticCableNeverPushes) {
   EXPECT_GT(taut, 0);
 }
 
+// Open loop on the rope: tension commands from 0 to 300 N and collective from -1.5 to -0.6,
+// each held 0.1 s, for 2 s at n RK4 sub-steps a tick, on a motor of 8 N m (it holds 160 N
+// at rest). The final state, and the switches the steps located.
+struct RopeRun {
+  tl::StateVec x;
+  tl::ExtraVec e;
+  int cable_switches = 0, torque_switches = 0;
+};
+RopeRun RunRope(int n) {
+  tl::Scenario s = tl::LoadScenario("paper-winch", {"plant.winch.torque_max_Nm=8"});
+  s.plant.substeps = n;
+  RopeRun r;
+  r.x = tl::InitialState(s);
+  r.e = tl::ExtraVec::Zero();
+  const tl::CableGeometry c0 =
+      tl::ComputeCable(s.plant.heli, tl::PosN(r.x), tl::RotationFromEuler(tl::Euler(r.x)), tl::Vec3::Zero());
+  r.e.segment<3>(tl::xidx::kWinch) = tl::WinchStateAtTension(s.plant.winch, c0.length_m, 50.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> cmd(0.0, 300.0), col(-1.5, -0.6);
+  tl::Inputs u{0.0, 0.0, -1.03, 0.0, 50.0};
+  for (int k = 0; k < 100; ++k) {
+    if (k % 5 == 0) u.tension_N = cmd(rng);
+    if (k % 5 == 0) u.dcol = col(rng);
+    tl::PlantOutputs po;
+    const tl::PlantStatus st = tl::TruthRk4Step(s.plant, s.ship, k * s.sim.dt_s, s.sim.dt_s, u, &r.x, &r.e, &po);
+    EXPECT_EQ(st, tl::PlantStatus::kOk) << k;
+    r.cable_switches += po.cable_switches;
+    r.torque_switches += po.torque_switches;
+  }
+  return r;
+}
+
+TEST(TruthPlant, TheRopesSwitchesKeepRk4sFourthOrder) {
+  // The rope snaps taut (a jump in the tension: the damping), goes slack (a kink) and the
+  // motor hits its torque limit (kinks), many times in these 2 s. RK4 across such points
+  // is first order at best; stepped to each switch it stays fourth: halving the step
+  // divides the error by about 16. Asserted: more than 8 (order 3) at each halving, against
+  // a step 32 times finer, on the position and the winch's paid-out length.
+  const RopeRun ref = RunRope(320);
+  EXPECT_GE(ref.cable_switches, 8);
+  EXPECT_GE(ref.torque_switches, 8);
+  double prev_pos = 0.0, prev_L0 = 0.0;
+  for (int n : {10, 20, 40}) {
+    const RopeRun r = RunRope(n);
+    const double pos = (tl::PosN(r.x) - tl::PosN(ref.x)).norm();
+    const double L0 = std::abs(r.e[tl::xidx::kWinch + tl::widx::kPaidOut] - ref.e[tl::xidx::kWinch + tl::widx::kPaidOut]);
+    std::printf("n %d: position %.3e m, paid-out %.3e m, switches: rope %d, torque %d\n", n, pos, L0,
+                r.cable_switches, r.torque_switches);
+    if (n > 10) {
+      EXPECT_GT(prev_pos / pos, 8.0) << n;
+      EXPECT_GT(prev_L0 / L0, 8.0) << n;
+    }
+    prev_pos = pos;
+    prev_L0 = L0;
+  }
+}
+
 TEST(TruthPlant, AHaulInFasterThanTheWinchGoesSlackAndTheRunGoesOn) {
   // A static deck; the helicopter starts 0.5 m above its hover height and the autopilot
   // brings it down at about 1 m/s. A winch that reels in at most 0.05 m/s (1 rad/s on its

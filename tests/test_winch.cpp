@@ -473,7 +473,7 @@ TEST(Winch, DerivativeAllocatesNothingAndReportsBadStates) {
   ASSERT_GT(tl::testing::SelfCheckAllocations(), 0);
   const tl::WinchPlant w = Defaults();
   WinchStateVec s = tl::WinchStateAtTension(w, 1.5, 50.0), ds;
-  tl::WinchInputs in{1.5, 0.1, 60.0, 50.0, true};
+  tl::WinchInputs in{1.5, 0.1, 60.0, 50.0, true, {}};
   tl::WinchOutputs out;
   const long n = tl::testing::AllocationsDuring([&] {
     for (int i = 0; i < 100; ++i) (void)tl::WinchDerivative(w, s, in, &ds, &out);

@@ -115,6 +115,22 @@ double CableLengthRate(const HelicopterParams& p, const Mat3& R_NH, const Vec3& 
   return (R_NH * cable.l_H).dot(v_NS_N - v_attach_N);
 }
 
+// The winch at the state (x, e) with its rotation R_NH and cable at hand, the command u
+// held, in regime: its derivative *ws_dot and outputs *wo. The load cell reads the rope's
+// tension in that regime (an ideal kHz-rate drive loop).
+WinchStatus WinchAtState(const PlantParams& params, const StateVec& x, const Mat3& R_NH, const CableGeometry& cable,
+                         const ExtraVec& e, const Inputs& u, const Vec3& v_NS_N, const WinchRegime& regime,
+                         WinchStateVec* ws_dot, WinchOutputs* wo) {
+  WinchInputs wi;
+  wi.length_m = cable.length_m;
+  wi.length_rate_mps = CableLengthRate(params.heli, R_NH, VelH(x), RateH(x), cable, v_NS_N);
+  wi.tension_cmd_N = u.tension_N;
+  wi.regime = regime;
+  const WinchStateVec ws = e.segment<3>(xidx::kWinch);
+  wi.loadcell_N = CableTension(params.winch, ws, wi.length_m, wi.length_rate_mps, regime.cable);
+  return WinchDerivative(params.winch, ws, wi, ws_dot, wo);
+}
+
 }  // namespace
 
 bool IsTruthPlant(const PlantParams& p) {
@@ -136,7 +152,7 @@ ExtraVec ExtraStatesHeldBy(const PlantParams& params, const StateVec& x, const V
 
 PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u,
                             const Vec3& p_NS_N, const Vec3& v_NS_N, StateVec* x_dot, ExtraVec* e_dot,
-                            PlantOutputs* out) {
+                            PlantOutputs* out, const WinchRegime& regime) {
   const HelicopterParams& p = params.heli;
   if (!e.allFinite()) return PlantStatus::kNonFinite;
   if (const PlantStatus st = CheckState(x); st != PlantStatus::kOk) return st;
@@ -146,7 +162,7 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
   const Mat3& R_NH = g.R_NH;
   const CableGeometry& cable = g.cable;
   if (cable.length_m < 1e-9) return PlantStatus::kCableCollapsed;
-  const Vec3 v_H = VelH(x), w_H = RateH(x);
+  const Vec3 w_H = RateH(x);
   e_dot->setZero();
 
   // The rotor: the flapping angles the wrench sees, and their dynamics.
@@ -158,18 +174,14 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
     applied.b = r[rotor_idx::kB];
   }
 
-  // The tether: the commanded tension (clamped at zero), or the elastic rope's, with
-  // the winch's dynamics from the cable's length and its rate.
+  // The tether: the commanded tension (clamped at zero), or the elastic rope's in its
+  // regime, with the winch's dynamics from the cable's length and its rate.
+  WinchOutputs wo;
   if (params.cable == CableModel::kElastic) {
-    WinchInputs wi;
-    wi.length_m = cable.length_m;
-    wi.length_rate_mps = CableLengthRate(p, R_NH, v_H, w_H, cable, v_NS_N);
-    wi.tension_cmd_N = u.tension_N;
-    const WinchStateVec ws = e.segment<3>(xidx::kWinch);
-    wi.loadcell_N = CableTension(params.winch, ws, wi.length_m, wi.length_rate_mps);
     WinchStateVec ws_dot;
-    WinchOutputs wo;
-    if (WinchDerivative(params.winch, ws, wi, &ws_dot, &wo) != WinchStatus::kOk) return PlantStatus::kNonFinite;
+    if (WinchAtState(params, x, R_NH, cable, e, u, v_NS_N, regime, &ws_dot, &wo) != WinchStatus::kOk) {
+      return PlantStatus::kNonFinite;
+    }
     e_dot->segment<3>(xidx::kWinch) = ws_dot;
     applied.tension_N = wo.tension_N;
   } else {
@@ -180,6 +192,7 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
   if (out != nullptr) {
     out->cable = cable;
     out->applied_tension_N = applied.tension_N;
+    out->winch = wo;
   }
   return x_dot->allFinite() && e_dot->allFinite() ? PlantStatus::kOk : PlantStatus::kNonFinite;
 }
@@ -198,45 +211,218 @@ double AppliedTension(const PlantParams& params, const StateVec& x, const ExtraV
   return AppliedTension(params, x, R_NH, ComputeCable(params.heli, PosN(x), R_NH, p_NS_N), e, u, v_NS_N);
 }
 
+namespace {
+
+// The truth plant's full state (x, e), its derivative there, and the winch's outputs
+// (regimes and their margins; default on the ideal cable).
+struct TruthPoint {
+  StateVec x;
+  ExtraVec e;
+  StateVec x_dot;
+  ExtraVec e_dot;
+  WinchOutputs winch;
+};
+
+// The anchor's position and velocity at one time.
+struct AnchorAt {
+  Vec3 p_NS_N, v_NS_N;
+  AnchorAt() = default;
+  AnchorAt(const DeckMotionParams& deck, double t_s) { DeckAnchorMotionAt(deck, t_s, &p_NS_N, &v_NS_N); }
+};
+
+// Fills pt's derivative and winch outputs at its state in regime, the anchor at a.
+PlantStatus Evaluate(const PlantParams& params, const Inputs& u, const AnchorAt& a, const WinchRegime& regime,
+                     TruthPoint* pt) {
+  PlantOutputs po;
+  const PlantStatus s =
+      TruthDerivative(params, pt->x, pt->e, u, a.p_NS_N, a.v_NS_N, &pt->x_dot, &pt->e_dot, &po, regime);
+  pt->winch = po.winch;
+  return s;
+}
+
+// The winch's outputs alone at (x, e) in regime, the anchor at a (the geometry and the
+// winch, not the rigid body: for the switches' margins), and the cable (may be null).
+// false if it cannot be evaluated.
+bool WinchAt(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u, const AnchorAt& a,
+             const WinchRegime& regime, WinchOutputs* out, CableGeometry* cable = nullptr) {
+  const Mat3 R_NH = RotationFromEuler(Euler(x));
+  const CableGeometry c = ComputeCable(params.heli, PosN(x), R_NH, a.p_NS_N);
+  if (cable != nullptr) *cable = c;
+  WinchStateVec ws_dot;
+  return WinchAtState(params, x, R_NH, c, e, u, a.v_NS_N, regime, &ws_dot, out) == WinchStatus::kOk;
+}
+
+// One classical RK4 step of h from p0 (its derivative filled, in regime) to *x1, *e1,
+// the anchor at the step's middle (mid) and end (end).
+PlantStatus Rk4Segment(const PlantParams& params, const Inputs& u, const WinchRegime& regime, const TruthPoint& p0,
+                       double h, const AnchorAt& mid, const AnchorAt& end, StateVec* x1, ExtraVec* e1) {
+  StateVec k2, k3, k4;
+  ExtraVec j2, j3, j4;
+  PlantStatus s;
+  const StateVec& x = p0.x;
+  const ExtraVec& e = p0.e;
+  if ((s = TruthDerivative(params, x + 0.5 * h * p0.x_dot, e + 0.5 * h * p0.e_dot, u, mid.p_NS_N, mid.v_NS_N, &k2,
+                           &j2, nullptr, regime)) != PlantStatus::kOk) {
+    return s;
+  }
+  if ((s = TruthDerivative(params, x + 0.5 * h * k2, e + 0.5 * h * j2, u, mid.p_NS_N, mid.v_NS_N, &k3, &j3,
+                           nullptr, regime)) != PlantStatus::kOk) {
+    return s;
+  }
+  if ((s = TruthDerivative(params, x + h * k3, e + h * j3, u, end.p_NS_N, end.v_NS_N, &k4, &j4, nullptr,
+                           regime)) != PlantStatus::kOk) {
+    return s;
+  }
+  *x1 = x + (h / 6.0) * (p0.x_dot + 2.0 * k2 + 2.0 * k3 + k4);
+  *e1 = e + (h / 6.0) * (p0.e_dot + 2.0 * j2 + 2.0 * j3 + j4);
+  return x1->allFinite() && e1->allFinite() ? PlantStatus::kOk : PlantStatus::kNonFinite;
+}
+
+// The margin of one of the winch's held regimes (WinchOutputs' cable_stay_N, torque_stay_Nm).
+using StayOf = double (*)(const WinchOutputs&);
+double CableStay(const WinchOutputs& w) { return w.cable_stay_N; }
+double TorqueStay(const WinchOutputs& w) { return w.torque_stay_Nm; }
+
+// Where in a step of h from p0 (at t0_s) to p1 (derivatives filled, held regime) the
+// margin stay crosses zero: the fraction theta in (0, 1] of the step, on the step's cubic
+// Hermite interpolant of the state (fourth order, as the step), by Illinois' regula falsi
+// to 1e-12. The fraction returned is on p1's side of the switch.
+double LocateSwitch(const PlantParams& params, const DeckMotionParams& deck, const Inputs& u,
+                    const WinchRegime& regime, double t0_s, double h, const TruthPoint& p0, const TruthPoint& p1,
+                    StayOf stay) {
+  const auto g_at = [&](double th) {
+    const double th2 = th * th, th3 = th2 * th;
+    const double h00 = 2.0 * th3 - 3.0 * th2 + 1.0, h10 = (th3 - 2.0 * th2 + th) * h;
+    const double h01 = 3.0 * th2 - 2.0 * th3, h11 = (th3 - th2) * h;
+    const StateVec x = h00 * p0.x + h10 * p0.x_dot + h01 * p1.x + h11 * p1.x_dot;
+    const ExtraVec e = h00 * p0.e + h10 * p0.e_dot + h01 * p1.e + h11 * p1.e_dot;
+    WinchOutputs w;
+    return WinchAt(params, x, e, u, AnchorAt(deck, t0_s + th * h), regime, &w) ? stay(w) : 0.0;
+  };
+  double a = 0.0, b = 1.0, ga = stay(p0.winch), gb = stay(p1.winch);
+  int side = 0;
+  for (int it = 0; it < 100 && b - a > 1e-12; ++it) {
+    double c = (a * gb - b * ga) / (gb - ga);
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    const double gc = g_at(c);
+    if ((gc > 0.0) == (gb > 0.0)) {
+      b = c;
+      gb = gc;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      ga = gc;
+      if (side == 1) gb *= 0.5;
+      side = 1;
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t, double dt,
                          const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out) {
   const int n = std::max(params.substeps, 1);
   const double h = dt / n;
-  StateVec xs = *x;
-  ExtraVec es = *e;
-  Vec3 p0, v0, ph, vh, p1, v1;
-  DeckAnchorMotionAt(deck, t, &p1, &v1);
+  const bool rope = params.cable == CableModel::kElastic;
+  PlantStatus s;
+
+  // The start and its derivative; on the rope, the regimes the state is in.
+  TruthPoint p0, p1;
+  CableGeometry end_cable;  // the rope's at the last step's end
+  int cable_switches = 0, torque_switches = 0;
+  p0.x = *x;
+  p0.e = *e;
+  AnchorAt a1(deck, t);
+  if ((s = Evaluate(params, u, a1, {}, &p0)) != PlantStatus::kOk) return s;
+  WinchRegime regime = rope ? p0.winch.state_regime : WinchRegime{};
   for (int i = 0; i < n; ++i) {
     // One RK4 step of h from t + i h, the deck's anchor at its start (the last step's
     // end), middle and end.
     const double t0 = t + i * h;
-    p0 = p1;
-    v0 = v1;
-    DeckAnchorMotionAt(deck, t0 + 0.5 * h, &ph, &vh);
-    DeckAnchorMotionAt(deck, t0 + h, &p1, &v1);
-    StateVec k1, k2, k3, k4;
-    ExtraVec j1, j2, j3, j4;
-    PlantStatus s;
-    if ((s = TruthDerivative(params, xs, es, u, p0, v0, &k1, &j1)) != PlantStatus::kOk) return s;
-    if ((s = TruthDerivative(params, xs + 0.5 * h * k1, es + 0.5 * h * j1, u, ph, vh, &k2, &j2)) != PlantStatus::kOk) {
+    const bool last = i + 1 == n;
+    a1 = AnchorAt(deck, t0 + h);
+    if ((s = Rk4Segment(params, u, regime, p0, h, AnchorAt(deck, t0 + 0.5 * h), a1, &p1.x, &p1.e)) !=
+        PlantStatus::kOk) {
       return s;
     }
-    if ((s = TruthDerivative(params, xs + 0.5 * h * k2, es + 0.5 * h * j2, u, ph, vh, &k3, &j3)) != PlantStatus::kOk) {
-      return s;
+    if (!rope) {
+      if (!last && (s = Evaluate(params, u, a1, regime, &p1)) != PlantStatus::kOk) return s;
+      std::swap(p0, p1);
+      continue;
     }
-    if ((s = TruthDerivative(params, xs + h * k3, es + h * j3, u, p1, v1, &k4, &j4)) != PlantStatus::kOk) return s;
-    xs += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    es += (h / 6.0) * (j1 + 2.0 * j2 + 2.0 * j3 + j4);
-    if (!xs.allFinite() || !es.allFinite()) return PlantStatus::kNonFinite;
+
+    // The rope: while the step ends in other regimes, step to the first switch in these
+    // and go on from there in the new ones (the end's derivative is the next step's start;
+    // the last step's end needs only the winch).
+    double t_seg = t0, h_seg = h;
+    for (int switches = 0;; ++switches) {
+      if (!last) {
+        if ((s = Evaluate(params, u, a1, regime, &p1)) != PlantStatus::kOk) return s;
+      } else if (!WinchAt(params, p1.x, p1.e, u, a1, regime, &p1.winch, &end_cable)) {
+        return PlantStatus::kNonFinite;
+      }
+      const WinchRegime end = p1.winch.state_regime;
+      if (end == regime || switches == kMaxWinchSwitches) break;
+      if (last && (s = Evaluate(params, u, a1, regime, &p1)) != PlantStatus::kOk) return s;
+      // The first switch: the rope's or the torque limit's, whichever comes first.
+      double th = 1.0;
+      WinchRegime next = regime;
+      if (end.cable != regime.cable) {
+        th = LocateSwitch(params, deck, u, regime, t_seg, h_seg, p0, p1, CableStay);
+        next.cable = end.cable;
+      }
+      if (end.torque != regime.torque) {
+        const double th_t = LocateSwitch(params, deck, u, regime, t_seg, h_seg, p0, p1, TorqueStay);
+        if (end.cable == regime.cable || th_t < th) {
+          next = regime;
+          next.torque = end.torque;
+          th = th_t;
+        }
+      }
+      // Step to it in these regimes, then on in the new ones to the sub-step's end.
+      const double h_to = th * h_seg;
+      if ((s = Rk4Segment(params, u, regime, p0, h_to, AnchorAt(deck, t_seg + 0.5 * h_to),
+                          AnchorAt(deck, t_seg + h_to), &p0.x, &p0.e)) != PlantStatus::kOk) {
+        return s;
+      }
+      t_seg += h_to;
+      h_seg -= h_to;
+      cable_switches += next.cable != regime.cable;
+      torque_switches += next.torque != regime.torque;
+      regime = next;
+      if ((s = Evaluate(params, u, AnchorAt(deck, t_seg), regime, &p0)) != PlantStatus::kOk) return s;
+      if ((s = Rk4Segment(params, u, regime, p0, h_seg, AnchorAt(deck, t_seg + 0.5 * h_seg), a1, &p1.x,
+                          &p1.e)) != PlantStatus::kOk) {
+        return s;
+      }
+    }
+    std::swap(p0, p1);
+    // Past the last switch allowed, the next step takes the regimes its start is in.
+    if (!last && p0.winch.state_regime != regime) {
+      regime = p0.winch.state_regime;
+      if ((s = Evaluate(params, u, a1, regime, &p0)) != PlantStatus::kOk) return s;
+    }
   }
-  // What the plant applies at the step's end: the cable and its tension (for the counters).
+  // What the plant applies at the step's end: the cable and its tension (for the counters;
+  // on the rope, from its last evaluation there when it was in the regime it held).
   if (out != nullptr) {
-    const Mat3 R_NH = RotationFromEuler(Euler(xs));
-    out->cable = ComputeCable(params.heli, PosN(xs), R_NH, p1);
-    out->applied_tension_N = AppliedTension(params, xs, R_NH, out->cable, es, u, v1);
+    if (rope && p0.winch.state_regime == regime) {
+      out->cable = end_cable;
+      out->applied_tension_N = p0.winch.tension_N;
+    } else {
+      const Mat3 R_NH = RotationFromEuler(Euler(p0.x));
+      out->cable = ComputeCable(params.heli, PosN(p0.x), R_NH, a1.p_NS_N);
+      out->applied_tension_N = AppliedTension(params, p0.x, R_NH, out->cable, p0.e, u, a1.v_NS_N);
+    }
+    out->winch = p0.winch;
+    out->cable_switches = cable_switches;
+    out->torque_switches = torque_switches;
   }
-  *x = xs;
-  *e = es;
+  *x = p0.x;
+  *e = p0.e;
   return PlantStatus::kOk;
 }
 

@@ -62,6 +62,9 @@ const char* ToString(PlantStatus s);
 struct PlantOutputs {
   CableGeometry cable;
   double applied_tension_N = 0.0;  // max(command, 0), or the elastic cable's: it only pulls
+  WinchOutputs winch;              // the elastic cable's winch at this state (else default)
+  int cable_switches = 0;          // TruthRk4Step: the rope's switches it stepped to (slack, taut)
+  int torque_switches = 0;         // TruthRk4Step: the motor's torque limit's switches
 };
 
 CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const Mat3& R_NH,
@@ -81,11 +84,12 @@ PlantStatus Rk4Step(const PlantParams& params, const DeckMotionParams& deck, dou
 // The truth plant's derivative: the rigid body (as PlantDerivative) driven by the rotor's
 // flapping states (plant.rotor flapping; the cyclic u.a = dlon, u.b = dlat drives them)
 // and the elastic cable's tension (plant.cable elastic; the winch follows u.tension_N),
-// and the derivative of the extra states. v_NS_N: the anchor's velocity (m/s).
+// and the derivative of the extra states. v_NS_N: the anchor's velocity (m/s); regime:
+// the winch's, from the state or held over a step (WinchRegime).
 // Statuses as PlantDerivative, and kNonFinite for a winch that cannot go on.
 PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u,
                             const Vec3& p_NS_N, const Vec3& v_NS_N, StateVec* x_dot, ExtraVec* e_dot,
-                            PlantOutputs* out = nullptr);
+                            PlantOutputs* out = nullptr, const WinchRegime& regime = {});
 
 // The tension the tether applies at the state (x, e) with the command u held (N, >= 0):
 // the rope's (plant.cable elastic, from its stretch and stretch rate), or the command
@@ -97,8 +101,15 @@ double AppliedTension(const PlantParams& params, const StateVec& x, const Mat3& 
                       const ExtraVec& e, const Inputs& u, const Vec3& v_NS_N);
 
 // params.substeps classical RK4 steps of dt_s / substeps from t_s over the full truth
-// state (x, e), inputs held. out (may be null) receives what the plant applied at the end
-// of the step. On a non-ok status x and e are left unchanged.
+// state (x, e), inputs held. On the elastic cable each sub-step holds the winch's regimes
+// (the rope pulling or free, the motor's torque limited or not) and ends at the first
+// switch, located on the step's cubic Hermite interpolant to 1e-12 of the sub-step, then
+// goes on in the new regime (at most kMaxWinchSwitches a sub-step; beyond that the next
+// sub-step takes the regime its start is in), so that the snap-taut jump, the slack kink
+// and the torque limit's kinks keep RK4's fourth order (docs/truth-plant.md).
+// out (may be null) receives what the plant applied at the end of the step. On a non-ok
+// status x and e are left unchanged.
+inline constexpr int kMaxWinchSwitches = 8;
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t_s, double dt_s,
                          const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out = nullptr);
 

@@ -91,17 +91,49 @@ WinchPlant MakeWinchPlant(const WinchCableParams& in) {
   return out;
 }
 
+namespace {
+
+// The taut law's numerator EA s + eta s' (N m) and the stretch s (m) of the state.
+struct Stretch {
+  double s_m, law_Nm;
+};
+Stretch StretchOf(const WinchPlant& w, const WinchStateVec& s, double length_m, double length_rate_mps) {
+  const double stretch_m = length_m - s[widx::kPaidOut];
+  const double stretch_rate_mps = length_rate_mps - w.params.winch.drum_radius_m * s[widx::kDrumSpeed];
+  return {stretch_m, w.params.cable.EA_N * stretch_m + w.params.cable.damping_Ns * stretch_rate_mps};
+}
+
+}  // namespace
+
 double CableTension(const WinchPlant& w, const WinchStateVec& s, double length_m,
                     double length_rate_mps) {
   const double L0 = s[widx::kPaidOut];
   if (!(L0 > 0.0)) return 0.0;
   // Slack: no force at all, the damping term included (a slack rope carries nothing).
-  const double stretch_m = length_m - L0;
-  if (!(stretch_m > 0.0)) return 0.0;
+  const Stretch st = StretchOf(w, s, length_m, length_rate_mps);
+  if (!(st.s_m > 0.0)) return 0.0;
   // Taut: Kelvin-Voigt on the strain; the max keeps a fast recoil from pushing.
-  const double stretch_rate_mps = length_rate_mps - w.params.winch.drum_radius_m * s[widx::kDrumSpeed];
-  const double t = (w.params.cable.EA_N * stretch_m + w.params.cable.damping_Ns * stretch_rate_mps) / L0;
-  return std::max(t, 0.0);
+  return std::max(st.law_Nm / L0, 0.0);
+}
+
+double CableTension(const WinchPlant& w, const WinchStateVec& s, double length_m,
+                    double length_rate_mps, CableRegime regime) {
+  // Held: the taut law continued past slack, or nothing.
+  switch (regime) {
+    case CableRegime::kFromState: return CableTension(w, s, length_m, length_rate_mps);
+    case CableRegime::kFree: return 0.0;
+    case CableRegime::kPulling: break;
+  }
+  const double L0 = s[widx::kPaidOut];
+  if (!(L0 > 0.0)) return 0.0;
+  return StretchOf(w, s, length_m, length_rate_mps).law_Nm / L0;
+}
+
+double CableSwitch(const WinchPlant& w, const WinchStateVec& s, double length_m, double length_rate_mps) {
+  const double L0 = s[widx::kPaidOut];
+  if (!(L0 > 0.0)) return 0.0;
+  const Stretch st = StretchOf(w, s, length_m, length_rate_mps);
+  return std::min(w.params.cable.EA_N * st.s_m, st.law_Nm) / L0;
 }
 
 WinchStatus WinchDerivative(const WinchPlant& w, const WinchStateVec& s, const WinchInputs& in,
@@ -115,19 +147,38 @@ WinchStatus WinchDerivative(const WinchPlant& w, const WinchStateVec& s, const W
 
   // The cable's true tension acts on the drum; the loop sees the load cell.
   const double omega = s[widx::kDrumSpeed];
-  const double tension = CableTension(w, s, in.length_m, in.length_rate_mps);
+  const double tension = CableTension(w, s, in.length_m, in.length_rate_mps, in.regime.cable);
   const double cmd = std::max(in.tension_cmd_N, 0.0);
   const double err = cmd - in.loadcell_N;
 
   // Motor: feedforward r T_cmd + PI on the error + encoder speed damping, then the torque
-  // limit with its speed cut-back. While slack the error is the whole command: the
-  // integral then winds the reel-in speed up (the loop's own slack take-up).
-  double tau = 0.0, tau_unsat = 0.0, integral_rate = 0.0;
+  // limit with its speed cut-back (or the held regime's). While slack the error is the
+  // whole command: the integral then winds the reel-in speed up (the loop's own slack
+  // take-up).
+  double tau = 0.0, tau_unsat = 0.0, lim = 0.0, integral_rate = 0.0, torque_stay_Nm = 0.0;
   if (in.drive_enabled) {
     tau_unsat = p.drum_radius_m * cmd + w.gains.kp * err + w.gains.ki * s[widx::kIntegral] +
                 w.gains.dc_Nms * omega;
-    const double lim = TorqueLimit(p, tau_unsat, omega);
-    tau = std::clamp(tau_unsat, -lim, lim);
+    lim = TorqueLimit(p, tau_unsat, omega);
+    // The held regime's torque, and the margin to its boundary.
+    switch (in.regime.torque) {
+      case TorqueRegime::kFromState:
+        tau = std::clamp(tau_unsat, -lim, lim);
+        torque_stay_Nm = std::abs(lim - std::abs(tau_unsat));
+        break;
+      case TorqueRegime::kUnlimited:
+        tau = tau_unsat;
+        torque_stay_Nm = lim - std::abs(tau_unsat);
+        break;
+      case TorqueRegime::kHigh:
+        tau = TorqueLimit(p, 1.0, omega);
+        torque_stay_Nm = tau_unsat - tau;
+        break;
+      case TorqueRegime::kLow:
+        tau = -TorqueLimit(p, -1.0, omega);
+        torque_stay_Nm = tau - tau_unsat;
+        break;
+    }
     // Back-calculation: while limited, the integrator is pulled toward the applied torque.
     integral_rate = err + (tau - tau_unsat) / (w.gains.ki * p.antiwindup_s);
   }
@@ -140,10 +191,20 @@ WinchStatus WinchDerivative(const WinchPlant& w, const WinchStateVec& s, const W
   if (!d.allFinite()) return WinchStatus::kNonFinite;
   *s_dot = d;
   if (out != nullptr) {
+    const double g = CableSwitch(w, s, in.length_m, in.length_rate_mps);
     out->tension_N = tension;
     out->motor_torque_Nm = tau;
     out->taut = tension > 0.0;
     out->torque_limited = tau != tau_unsat;
+    out->state_regime.cable = g > 0.0 ? CableRegime::kPulling : CableRegime::kFree;
+    out->state_regime.torque = !in.drive_enabled ? TorqueRegime::kUnlimited
+                               : tau_unsat > lim ? TorqueRegime::kHigh
+                               : tau_unsat < -lim ? TorqueRegime::kLow
+                                                  : TorqueRegime::kUnlimited;
+    out->cable_stay_N = in.regime.cable == CableRegime::kFree ? -g
+                        : in.regime.cable == CableRegime::kPulling ? g
+                                                                    : std::abs(g);
+    out->torque_stay_Nm = torque_stay_Nm;
   }
   return WinchStatus::kOk;
 }

@@ -76,6 +76,21 @@ namespace widx {
 inline constexpr int kDrumSpeed = 0, kPaidOut = 1, kIntegral = 2;
 }
 
+// The winch's regimes: the rope's and the motor's torque limit's, each either from the
+// state or held over a step, so that the integrator can step up to a switch between them
+// and across it (TruthRk4Step: RK4 keeps its order only where the derivative is smooth).
+// kFromState: as the state says. Held, each regime's law is continued smoothly past its
+// boundary: kPulling, the taut law T = (EA s + eta s')/L0 even where that is <= 0; kFree,
+// T = 0; kUnlimited, the loop's torque demand as it is; kHigh, kLow, the limit +-tau_lim(w)
+// (TorqueLimit) whatever the demand.
+enum class CableRegime { kFromState, kPulling, kFree };
+enum class TorqueRegime { kFromState, kUnlimited, kHigh, kLow };
+struct WinchRegime {
+  CableRegime cable = CableRegime::kFromState;
+  TorqueRegime torque = TorqueRegime::kFromState;
+  bool operator==(const WinchRegime&) const = default;
+};
+
 // What the integrator hands the winch at one derivative evaluation.
 struct WinchInputs {
   double length_m = 0.0;          // l: straight distance attachment point -> anchor (m)
@@ -84,6 +99,7 @@ struct WinchInputs {
   double loadcell_N = 0.0;        // the loop's tension measurement (N); the true tension
                                   // at this stage models an ideal kHz-rate drive loop
   bool drive_enabled = true;      // false: motor torque 0 (drive off, drum free), I frozen
+  WinchRegime regime;             // kFromState but inside an integrator's step
 };
 
 enum class [[nodiscard]] WinchStatus { kOk, kNonFinite, kNoCablePaidOut };
@@ -95,12 +111,28 @@ struct WinchOutputs {
   double motor_torque_Nm = 0.0;  // applied motor torque, reel-in positive (N m)
   bool taut = false;             // tension_N > 0
   bool torque_limited = false;   // the torque or speed limit cut the loop's demand
+  WinchRegime state_regime;      // the regimes the state is in (never kFromState)
+  // How far the state is inside the input's held regimes: > 0 inside, <= 0 across the
+  // boundary; continuous along a trajectory (the integrator locates their zeros).
+  // CableSwitch (N) or its negative; the torque limit's margin (N m) for the demand.
+  double cable_stay_N = 0.0;
+  double torque_stay_Nm = 0.0;
 };
 
 // Cable tension (N, >= 0) for winch state s, geometric length l (m) and its rate l' (m/s).
 // Slack (0) when l <= L0; the damping term never makes it negative. L0 <= 0 gives 0.
 double CableTension(const WinchPlant& w, const WinchStateVec& s, double length_m,
                     double length_rate_mps);
+// The same in a regime held over a step (CableRegime); kFromState is CableTension.
+double CableTension(const WinchPlant& w, const WinchStateVec& s, double length_m,
+                    double length_rate_mps, CableRegime regime);
+
+// The rope's switching function (N): min(EA s, EA s + eta s')/L0, s = l - L0 the stretch
+// and s' = l' - L0' its rate. The rope pulls iff it is > 0 (then the tension is the taut
+// law's); it is continuous along a trajectory, where the tension may jump (snap taut).
+// L0 <= 0 gives 0 (no rope).
+double CableSwitch(const WinchPlant& w, const WinchStateVec& s, double length_m,
+                   double length_rate_mps);
 
 // Time derivative of the winch states for inputs in. kNoCablePaidOut when L0 < 1 mm
 // (the drum has reeled in all the cable), kNonFinite on NaN/Inf; *s_dot untouched then.
