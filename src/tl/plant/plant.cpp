@@ -116,11 +116,11 @@ double CableLengthRate(const HelicopterParams& p, const Mat3& R_NH, const Vec3& 
 }
 
 // The winch at the state (x, e) with its rotation R_NH and cable at hand, the command u
-// held, in regime: its derivative *ws_dot and outputs *wo. The load cell reads the rope's
-// tension in that regime (an ideal kHz-rate drive loop).
+// held, in regime: its derivative *ws_dot, the rope's tension *tension_N and the outputs
+// *wo (may be null). The load cell reads that tension (an ideal kHz-rate drive loop).
 WinchStatus WinchAtState(const PlantParams& params, const StateVec& x, const Mat3& R_NH, const CableGeometry& cable,
                          const ExtraVec& e, const Inputs& u, const Vec3& v_NS_N, const WinchRegime& regime,
-                         WinchStateVec* ws_dot, WinchOutputs* wo) {
+                         WinchStateVec* ws_dot, double* tension_N, WinchOutputs* wo) {
   WinchInputs wi;
   wi.length_m = cable.length_m;
   wi.length_rate_mps = CableLengthRate(params.heli, R_NH, VelH(x), RateH(x), cable, v_NS_N);
@@ -128,6 +128,7 @@ WinchStatus WinchAtState(const PlantParams& params, const StateVec& x, const Mat
   wi.regime = regime;
   const WinchStateVec ws = e.segment<3>(xidx::kWinch);
   wi.loadcell_N = CableTension(params.winch, ws, wi.length_m, wi.length_rate_mps, regime.cable);
+  *tension_N = wi.loadcell_N;
   return WinchDerivative(params.winch, ws, wi, ws_dot, wo);
 }
 
@@ -176,14 +177,13 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
 
   // The tether: the commanded tension (clamped at zero), or the elastic rope's in its
   // regime, with the winch's dynamics from the cable's length and its rate.
-  WinchOutputs wo;
   if (params.cable == CableModel::kElastic) {
     WinchStateVec ws_dot;
-    if (WinchAtState(params, x, R_NH, cable, e, u, v_NS_N, regime, &ws_dot, &wo) != WinchStatus::kOk) {
+    if (WinchAtState(params, x, R_NH, cable, e, u, v_NS_N, regime, &ws_dot, &applied.tension_N,
+                     out != nullptr ? &out->winch : nullptr) != WinchStatus::kOk) {
       return PlantStatus::kNonFinite;
     }
     e_dot->segment<3>(xidx::kWinch) = ws_dot;
-    applied.tension_N = wo.tension_N;
   } else {
     applied.tension_N = std::max(u.tension_N, 0.0);
   }
@@ -192,7 +192,6 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
   if (out != nullptr) {
     out->cable = cable;
     out->applied_tension_N = applied.tension_N;
-    out->winch = wo;
   }
   return x_dot->allFinite() && e_dot->allFinite() ? PlantStatus::kOk : PlantStatus::kNonFinite;
 }
@@ -249,7 +248,8 @@ bool WinchAt(const PlantParams& params, const StateVec& x, const ExtraVec& e, co
   const CableGeometry c = ComputeCable(params.heli, PosN(x), R_NH, a.p_NS_N);
   if (cable != nullptr) *cable = c;
   WinchStateVec ws_dot;
-  return WinchAtState(params, x, R_NH, c, e, u, a.v_NS_N, regime, &ws_dot, out) == WinchStatus::kOk;
+  double tension_N = 0.0;
+  return WinchAtState(params, x, R_NH, c, e, u, a.v_NS_N, regime, &ws_dot, &tension_N, out) == WinchStatus::kOk;
 }
 
 // One classical RK4 step of h from p0 (its derivative filled, in regime) to *x1, *e1,
@@ -330,26 +330,27 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   PlantStatus s;
 
   // The start and its derivative; on the rope, the regimes the state is in.
-  TruthPoint p0, p1;
+  TruthPoint points[2];  // the step's start and end, swapped by pointer
+  TruthPoint *p0 = &points[0], *p1 = &points[1];
   CableGeometry end_cable;  // the rope's at the last step's end
   int cable_switches = 0, torque_switches = 0;
-  p0.x = *x;
-  p0.e = *e;
+  p0->x = *x;
+  p0->e = *e;
   AnchorAt a1(deck, t);
-  if ((s = Evaluate(params, u, a1, {}, &p0)) != PlantStatus::kOk) return s;
-  WinchRegime regime = rope ? p0.winch.state_regime : WinchRegime{};
+  if ((s = Evaluate(params, u, a1, {}, p0)) != PlantStatus::kOk) return s;
+  WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
   for (int i = 0; i < n; ++i) {
     // One RK4 step of h from t + i h, the deck's anchor at its start (the last step's
     // end), middle and end.
     const double t0 = t + i * h;
     const bool last = i + 1 == n;
     a1 = AnchorAt(deck, t0 + h);
-    if ((s = Rk4Segment(params, u, regime, p0, h, AnchorAt(deck, t0 + 0.5 * h), a1, &p1.x, &p1.e)) !=
+    if ((s = Rk4Segment(params, u, regime, *p0, h, AnchorAt(deck, t0 + 0.5 * h), a1, &p1->x, &p1->e)) !=
         PlantStatus::kOk) {
       return s;
     }
     if (!rope) {
-      if (!last && (s = Evaluate(params, u, a1, regime, &p1)) != PlantStatus::kOk) return s;
+      if (!last && (s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
       std::swap(p0, p1);
       continue;
     }
@@ -360,22 +361,22 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     double t_seg = t0, h_seg = h;
     for (int switches = 0;; ++switches) {
       if (!last) {
-        if ((s = Evaluate(params, u, a1, regime, &p1)) != PlantStatus::kOk) return s;
-      } else if (!WinchAt(params, p1.x, p1.e, u, a1, regime, &p1.winch, &end_cable)) {
+        if ((s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
+      } else if (!WinchAt(params, p1->x, p1->e, u, a1, regime, &p1->winch, &end_cable)) {
         return PlantStatus::kNonFinite;
       }
-      const WinchRegime end = p1.winch.state_regime;
+      const WinchRegime end = p1->winch.state_regime;
       if (end == regime || switches == kMaxWinchSwitches) break;
-      if (last && (s = Evaluate(params, u, a1, regime, &p1)) != PlantStatus::kOk) return s;
+      if (last && (s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
       // The first switch: the rope's or the torque limit's, whichever comes first.
       double th = 1.0;
       WinchRegime next = regime;
       if (end.cable != regime.cable) {
-        th = LocateSwitch(params, deck, u, regime, t_seg, h_seg, p0, p1, CableStay);
+        th = LocateSwitch(params, deck, u, regime, t_seg, h_seg, *p0, *p1, CableStay);
         next.cable = end.cable;
       }
       if (end.torque != regime.torque) {
-        const double th_t = LocateSwitch(params, deck, u, regime, t_seg, h_seg, p0, p1, TorqueStay);
+        const double th_t = LocateSwitch(params, deck, u, regime, t_seg, h_seg, *p0, *p1, TorqueStay);
         if (end.cable == regime.cable || th_t < th) {
           next = regime;
           next.torque = end.torque;
@@ -384,8 +385,8 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
       }
       // Step to it in these regimes, then on in the new ones to the sub-step's end.
       const double h_to = th * h_seg;
-      if ((s = Rk4Segment(params, u, regime, p0, h_to, AnchorAt(deck, t_seg + 0.5 * h_to),
-                          AnchorAt(deck, t_seg + h_to), &p0.x, &p0.e)) != PlantStatus::kOk) {
+      if ((s = Rk4Segment(params, u, regime, *p0, h_to, AnchorAt(deck, t_seg + 0.5 * h_to),
+                          AnchorAt(deck, t_seg + h_to), &p0->x, &p0->e)) != PlantStatus::kOk) {
         return s;
       }
       t_seg += h_to;
@@ -393,36 +394,36 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
       cable_switches += next.cable != regime.cable;
       torque_switches += next.torque != regime.torque;
       regime = next;
-      if ((s = Evaluate(params, u, AnchorAt(deck, t_seg), regime, &p0)) != PlantStatus::kOk) return s;
-      if ((s = Rk4Segment(params, u, regime, p0, h_seg, AnchorAt(deck, t_seg + 0.5 * h_seg), a1, &p1.x,
-                          &p1.e)) != PlantStatus::kOk) {
+      if ((s = Evaluate(params, u, AnchorAt(deck, t_seg), regime, p0)) != PlantStatus::kOk) return s;
+      if ((s = Rk4Segment(params, u, regime, *p0, h_seg, AnchorAt(deck, t_seg + 0.5 * h_seg), a1, &p1->x,
+                          &p1->e)) != PlantStatus::kOk) {
         return s;
       }
     }
     std::swap(p0, p1);
     // Past the last switch allowed, the next step takes the regimes its start is in.
-    if (!last && p0.winch.state_regime != regime) {
-      regime = p0.winch.state_regime;
-      if ((s = Evaluate(params, u, a1, regime, &p0)) != PlantStatus::kOk) return s;
+    if (!last && p0->winch.state_regime != regime) {
+      regime = p0->winch.state_regime;
+      if ((s = Evaluate(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
     }
   }
   // What the plant applies at the step's end: the cable and its tension (for the counters;
   // on the rope, from its last evaluation there when it was in the regime it held).
   if (out != nullptr) {
-    if (rope && p0.winch.state_regime == regime) {
+    if (rope && p0->winch.state_regime == regime) {
       out->cable = end_cable;
-      out->applied_tension_N = p0.winch.tension_N;
+      out->applied_tension_N = p0->winch.tension_N;
     } else {
-      const Mat3 R_NH = RotationFromEuler(Euler(p0.x));
-      out->cable = ComputeCable(params.heli, PosN(p0.x), R_NH, a1.p_NS_N);
-      out->applied_tension_N = AppliedTension(params, p0.x, R_NH, out->cable, p0.e, u, a1.v_NS_N);
+      const Mat3 R_NH = RotationFromEuler(Euler(p0->x));
+      out->cable = ComputeCable(params.heli, PosN(p0->x), R_NH, a1.p_NS_N);
+      out->applied_tension_N = AppliedTension(params, p0->x, R_NH, out->cable, p0->e, u, a1.v_NS_N);
     }
-    out->winch = p0.winch;
+    out->winch = p0->winch;
     out->cable_switches = cable_switches;
     out->torque_switches = torque_switches;
   }
-  *x = p0.x;
-  *e = p0.e;
+  *x = p0->x;
+  *e = p0->e;
   return PlantStatus::kOk;
 }
 
