@@ -172,9 +172,16 @@ TEST(TruthPlant, AHaulInFasterThanTheWinchGoesSlackAndTheRunGoesOn) {
   const std::string j = tl::SummaryJson(s, r);
   EXPECT_NE(j.find("\"slack_s\""), std::string::npos);
   EXPECT_NE(j.find("\"tension_tracking_rms_N\""), std::string::npos);
+  // The switches the plant's steps were redone to are counted: a slack episode begins and
+  // ends with one each (at least); the paper's plant takes one RK4 step a tick.
+  EXPECT_GE(r.cable_switches, 2);
+  EXPECT_EQ(r.plant_steps, r.steps * s.plant.substeps + r.cable_switches + r.torque_switches);
+  EXPECT_NE(j.find("\"switches\""), std::string::npos);
   // The ideal cable is never slack at the autopilot's 10 N floor.
   const tl::RunResult ideal = tl::Simulate(tl::LoadScenario("paper"), nullptr);
   EXPECT_EQ(ideal.tether.slack_s, 0.0);
+  EXPECT_EQ(ideal.plant_steps, ideal.steps);
+  EXPECT_EQ(ideal.cable_switches + ideal.torque_switches, 0);
   EXPECT_EQ(tl::TensionTrackingRms(ideal.tether), 0.0);
 }
 

@@ -421,6 +421,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     out->winch = p0->winch;
     out->cable_switches = cable_switches;
     out->torque_switches = torque_switches;
+    out->steps = n + cable_switches + torque_switches;
   }
   *x = p0->x;
   *e = p0->e;

@@ -65,6 +65,7 @@ struct PlantOutputs {
   WinchOutputs winch;              // the elastic cable's winch at this state (else default)
   int cable_switches = 0;          // TruthRk4Step: the rope's switches it stepped to (slack, taut)
   int torque_switches = 0;         // TruthRk4Step: the motor's torque limit's switches
+  int steps = 0;                   // TruthRk4Step: RK4 steps taken (sub-steps, and one more a switch)
 };
 
 CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const Mat3& R_NH,

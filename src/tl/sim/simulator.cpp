@@ -428,9 +428,13 @@ class Loop {
       const PlantStatus ps = TruthRk4Step(s_.plant, s_.ship, t_, s_.sim.dt_s, u_, &x_, &e_, &po);
       if (ps != PlantStatus::kOk) return Stop(ToString(ps));
       tension_N = po.applied_tension_N;
+      res_.plant_steps += po.steps;
+      res_.cable_switches += po.cable_switches;
+      res_.torque_switches += po.torque_switches;
     } else {
       const PlantStatus ps = Rk4Step(s_.plant, s_.ship, t_, s_.sim.dt_s, u_, &x_);
       if (ps != PlantStatus::kOk) return Stop(ToString(ps));
+      ++res_.plant_steps;
     }
     AccumulateWinchCounters(s_.sim.dt_s, tension_N, u_.tension_N, &res_.tether);
     return true;
@@ -683,7 +687,9 @@ nlohmann::json SummaryObject(const Scenario& s, const RunResult& r) {
   j["plant"] = {{"rotor", s.plant.rotor == RotorModel::kFlapping ? "flapping" : "quasi_static"},
                 {"cable", s.plant.cable == CableModel::kElastic ? "elastic" : "ideal"},
                 {"servos", s.plant.servos_enabled},
-                {"substeps", s.plant.substeps}};
+                {"substeps", s.plant.substeps},
+                {"steps", r.plant_steps},
+                {"switches", {{"rope", r.cable_switches}, {"torque", r.torque_switches}}}};
   j["cable"] = {{"slack_s", r.tether.slack_s},
                 {"peak_tension_N", r.tether.peak_tension_N},
                 {"tension_tracking_rms_N", TensionTrackingRms(r.tether)}};
