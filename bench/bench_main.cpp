@@ -116,10 +116,13 @@ BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_measured, "paper-measured")
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_flapping, "paper-flapping")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_winch, "paper-winch")->Unit(benchmark::kMillisecond)->UseRealTime();
 // paper-real is lost within seconds (README, "The truth plant"): its stops are lifted
-// here so that the 120 s are simulated, far from hover as they are.
+// here so that the 120 s are simulated, far from hover as they are, on RK4 at 4 ms (its
+// step before it took Dormand-Prince, which a helicopter tumbling on the rope takes to the
+// Euler singularity within the 120 s).
 void BM_RunPaperRealNoOutput(benchmark::State& st) {
   const tl::Scenario s = tl::LoadScenario(
-      "paper-real", {"sim.max_att_err_deg=180", "sim.max_excursion_m=1e6", "sim.min_height_m=-1e6"});
+      "paper-real", {"sim.max_att_err_deg=180", "sim.max_excursion_m=1e6", "sim.min_height_m=-1e6",
+                     "sim.plant_integrator=rk4", "sim.plant_substeps=5"});
   for (auto _ : st) {
     const tl::RunResult r = tl::Simulate(s, nullptr);
     if (!r.ok) st.SkipWithError(r.reason.c_str());
@@ -128,6 +131,34 @@ void BM_RunPaperRealNoOutput(benchmark::State& st) {
       benchmark::Counter(s.sim.duration_s * st.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RunPaperRealNoOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The truth plant's integrators on the rope's built-ins as they run (docs/truth-plant.md,
+// "Speed and step"; paper-real stops when it loses the deck, at about 2.2 s):
+// Arg(0) > 0, RK4 at that many sub-steps a tick; Arg(0) < 0, Dormand-Prince 5(4) in steps
+// of at most 10 ms at sim.plant_tolerance = 10^Arg(0). Unlike the runs above, a run that
+// stops (diverged) counts, over the time it simulated.
+void BM_RunIntegrator(benchmark::State& st, const char* scenario) {
+  const long long k = st.range(0);
+  const std::vector<std::string> sets =
+      k > 0 ? std::vector<std::string>{"sim.plant_substeps=" + std::to_string(k)}
+            : std::vector<std::string>{"sim.plant_integrator=dopri5", "sim.plant_substeps=2",
+                                       "sim.plant_tolerance=1e" + std::to_string(k)};
+  const tl::Scenario s = tl::LoadScenario(scenario, sets);
+  double simulated_s = 0.0;
+  for (auto _ : st) {
+    const tl::RunResult r = tl::Simulate(s, nullptr);
+    simulated_s += r.sim_time_s;
+  }
+  st.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_RunIntegrator, paper_winch, "paper-winch")
+    ->Arg(5)->Arg(10)->Arg(20)->Arg(-3)->Arg(-4)->Arg(-5)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunIntegrator, paper_real, "paper-real")
+    ->Arg(5)->Arg(10)->Arg(20)->Arg(-3)->Arg(-4)->Arg(-5)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Campaign throughput (issue 10): an in-process campaign of 60 s `paper-long` runs (the
 // autopilot's Ixx drawn within +-5%, so no two runs are alike) stored in a fresh SQLite

@@ -12,7 +12,9 @@ plant:
 sim:
   duration_s: 120
   dt_s: 0.02
-  plant_substeps: 5   # RK4 at 4 ms: the rope's modes (docs/winch.md)
+  plant_integrator: dopri5  # Dormand-Prince 5(4), stepped to the rope's switches (docs/truth-plant.md)
+  plant_substeps: 2         # steps of at most 10 ms: the rope's modes up to 231 rad/s (docs/winch.md)
+  plant_tolerance: 1e-4     # 10x tighter moves the trajectory by under 1e-4 m (docs/truth-plant.md)
 ship:
   kind: paper
 controller:

@@ -1,6 +1,7 @@
 # The paper's case on the elastic tether: a 4 mm Dyneema rope paid out by the deck winch,
 # which follows the commanded tension with its own loop (docs/winch.md). The rope's
-# modes (up to 231 rad/s) need the plant at 4 ms: five RK4 steps a tick.
+# modes (up to 231 rad/s) and its snaps need the plant in steps of at most 10 ms, adapted
+# to the rope's transients.
 name: paper-winch
 description: paper case on the elastic cable and the deck winch
 plant:
@@ -8,7 +9,9 @@ plant:
 sim:
   duration_s: 20
   dt_s: 0.02
-  plant_substeps: 5   # RK4 at 4 ms: the rope's modes (docs/winch.md)
+  plant_integrator: dopri5  # Dormand-Prince 5(4), stepped to the rope's switches (docs/truth-plant.md)
+  plant_substeps: 2         # steps of at most 10 ms: the rope's modes up to 231 rad/s (docs/winch.md)
+  plant_tolerance: 1e-4     # 10x tighter moves the trajectory by under 1e-4 m (docs/truth-plant.md)
 ship:
   kind: paper          # heave 0.2 sin(pi t) m, roll and pitch 5 deg sin(pi t)
 controller:

@@ -3,8 +3,9 @@
 #   case with the true state: the flapping rotor and stabilizer bar (plant.rotor), the
 #   servos (plant.servos.enabled), the elastic tether and its winch (plant.cable)?
 # Case: paper-long (transient-aware HLC, x/y hold) for 60 s, mode truth (nothing is drawn:
-#   one run per point); the plant at 4 ms (five RK4 steps a tick, what the elastic cable
-#   needs) for every point, so the points differ in their parts alone. The autopilot maps
+#   one run per point); the plant on the elastic cable's integrator (Dormand-Prince 5(4)
+#   in steps of at most 10 ms, tolerance 1e-4, as paper-winch) for every point, so the
+#   points differ in their parts alone. The autopilot maps
 #   its flapping to cyclic through its model's static gain on the flapping rotor (the
 #   default there), E1's identity on the quasi-static one.
 # Size: 2 rotors x 2 servo settings x 2 cables = 8 runs.
@@ -17,7 +18,9 @@ name: truth-plant
 base: paper-long
 set:
   sim.duration_s: 60
-  sim.plant_substeps: 5
+  sim.plant_integrator: dopri5
+  sim.plant_substeps: 2
+  sim.plant_tolerance: 1e-4
 vary:
   plant.rotor: {grid: [quasi_static, flapping]}
   plant.servos.enabled: {grid: [false, true]}

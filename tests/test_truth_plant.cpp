@@ -103,9 +103,13 @@ struct RopeRun {
   tl::ExtraVec e;
   int cable_switches = 0, torque_switches = 0;
 };
-RopeRun RunRope(int n) {
-  tl::Scenario s = tl::LoadScenario("paper-winch", {"plant.winch.torque_max_Nm=8"});
+RopeRun RunRope(int n, double dopri5_tolerance = 0.0) {
+  tl::Scenario s = tl::LoadScenario("paper-winch", {"plant.winch.torque_max_Nm=8", "sim.plant_integrator=rk4"});
   s.plant.substeps = n;
+  if (dopri5_tolerance > 0.0) {
+    s.plant.integrator = tl::PlantIntegrator::kDopri5;
+    s.plant.tolerance = dopri5_tolerance;
+  }
   RopeRun r;
   r.x = tl::InitialState(s);
   r.e = tl::ExtraVec::Zero();
@@ -152,13 +156,53 @@ TEST(TruthPlant, TheRopesSwitchesKeepRk4sFourthOrder) {
   }
 }
 
+TEST(TruthPlant, DormandPrinceMeetsItsToleranceAcrossTheSwitches) {
+  // The same 2 s on Dormand-Prince 5(4) in steps of at most 10 ms: the error against RK4
+  // at 320 sub-steps falls with the tolerance (by more than 10 for each factor 100: the
+  // local error is fifth order, the step scales as tol^(1/5)), the same switches are
+  // found; the loader's tightest tolerance completes a tick, and none at all stops with a
+  // status and the state untouched.
+  const RopeRun ref = RunRope(320);
+  double prev = 0.0;
+  for (double tol : {1e-4, 1e-6, 1e-8}) {
+    const RopeRun r = RunRope(2, tol);
+    const double pos = (tl::PosN(r.x) - tl::PosN(ref.x)).norm();
+    std::printf("tol %.0e: position %.3e m, switches: rope %d, torque %d\n", tol, pos, r.cable_switches,
+                r.torque_switches);
+    EXPECT_EQ(r.cable_switches, ref.cable_switches) << tol;
+    EXPECT_EQ(r.torque_switches, ref.torque_switches) << tol;
+    if (prev > 0.0) {
+      EXPECT_GT(prev / pos, 10.0) << tol;
+    }
+    prev = pos;
+  }
+  EXPECT_LT(prev, 1e-8);
+
+  tl::Scenario s = tl::LoadScenario("paper-winch", {"sim.plant_integrator=dopri5", "sim.plant_tolerance=1e-14"});
+  tl::StateVec x = tl::InitialState(s);
+  tl::ExtraVec e = tl::ExtraVec::Zero();
+  const tl::CableGeometry c0 =
+      tl::ComputeCable(s.plant.heli, tl::PosN(x), tl::RotationFromEuler(tl::Euler(x)), tl::Vec3::Zero());
+  e.segment<3>(tl::xidx::kWinch) = tl::WinchStateAtTension(s.plant.winch, c0.length_m, 50.0);
+  const tl::Inputs u{0.0, 0.0, -1.03, 0.0, 300.0};
+  const tl::StateVec x0 = x;
+  const tl::PlantStatus st = tl::TruthRk4Step(s.plant, s.ship, 0.0, s.sim.dt_s, u, &x, &e);
+  EXPECT_EQ(st, tl::PlantStatus::kOk) << tl::ToString(st);
+  // No error allowed at all (the loader refuses it): the step shrinks to its floor.
+  s.plant.tolerance = 0.0;
+  x = x0;
+  EXPECT_EQ(tl::TruthRk4Step(s.plant, s.ship, 0.0, s.sim.dt_s, u, &x, &e), tl::PlantStatus::kStepLimit);
+  EXPECT_EQ(x, x0);
+}
+
 TEST(TruthPlant, AHaulInFasterThanTheWinchGoesSlackAndTheRunGoesOn) {
   // A static deck; the helicopter starts 0.5 m above its hover height and the autopilot
   // brings it down at about 1 m/s. A winch that reels in at most 0.05 m/s (1 rad/s on its
   // 5 cm drum) cannot follow: the cable is slack for most of the 20 s, the summary counts
   // it, and the run goes on to the end. The default winch (2.4 m/s) takes up the cable in
   // under a second.
-  const std::vector<std::string> sets = {"ship.kind=static", "initial.position_m=[0, 0, -2.5]"};
+  const std::vector<std::string> sets = {"ship.kind=static", "initial.position_m=[0, 0, -2.5]",
+                                         "sim.plant_integrator=rk4", "sim.plant_substeps=5"};
   std::vector<std::string> slow = sets;
   slow.insert(slow.end(), {"plant.winch.speed_max_radps=1", "plant.winch.speed_cutback_radps=0.1"});
   const tl::Scenario s = tl::LoadScenario("paper-winch", slow);
@@ -227,6 +271,10 @@ TEST(TruthPlant, TheCablesSubStepIsEnforcedAndTheFlappingRotorValidated) {
   EXPECT_NE(servo.find("plant.servos.dlon"), std::string::npos) << servo;
   const std::string winch = error({"plant.winch.loop_damping=0"});
   EXPECT_NE(winch.find("plant.winch.loop_damping"), std::string::npos) << winch;
+  const std::string integrator = error({"sim.plant_integrator=euler"});
+  EXPECT_NE(integrator.find("sim.plant_integrator"), std::string::npos) << integrator;
+  const std::string tol = error({"sim.plant_integrator=dopri5", "sim.plant_tolerance=0"});
+  EXPECT_NE(tol.find("sim.plant_tolerance"), std::string::npos) << tol;
 }
 
 }  // namespace

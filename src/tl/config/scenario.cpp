@@ -876,7 +876,8 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
   YamlSection sim = top.Child("sim");
   sim.Number("duration_s", &s.sim.duration_s, Range::PositiveUpTo(kMaxDurationS), "s",
              "simulated time (a whole multiple of sim.dt_s)");
-  sim.Number("dt_s", &s.sim.dt_s, Range::Closed(1e-6, 1.0), "s", "plant step, classical RK4");
+  sim.Number("dt_s", &s.sim.dt_s, Range::Closed(1e-6, 1.0), "s",
+             "the loop's tick: the paper's plant takes one classical RK4 step a tick (the truth plant: sim.plant_*)");
   sim.Number("max_excursion_m", &s.sim.max_excursion_m, Range::Positive(), "m",
              "stop when the helicopter is farther from the anchor");
   sim.Number("max_att_err_deg", &s.sim.max_att_err_deg, Range::Closed(1.0, 180.0), "deg",
@@ -884,7 +885,15 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
   sim.Number("min_height_m", &s.sim.min_height_m, Range::Any(), "m",
              "stop when the CoM is lower above the anchor (deck strike) [decision]");
   sim.Integer("plant_substeps", &s.plant.substeps, 1, 1000,
-              "RK4 steps of the plant per sim.dt_s (the elastic cable's fast modes need several: docs/winch.md)");
+              "RK4 steps of the plant per sim.dt_s (the elastic cable's fast modes need several: docs/winch.md); "
+              "with dopri5, the fewest steps a tick");
+  std::string integrator = "rk4";
+  sim.Choice("plant_integrator", &integrator, {"rk4", "dopri5"},
+             "the truth plant's integrator: rk4, classical RK4 at sim.plant_substeps fixed steps a tick; dopri5, "
+             "Dormand-Prince 5(4), its step adapted to sim.plant_tolerance (docs/truth-plant.md)");
+  s.plant.integrator = integrator == "dopri5" ? PlantIntegrator::kDopri5 : PlantIntegrator::kRk4;
+  sim.Number("plant_tolerance", &s.plant.tolerance, Range::Closed(1e-14, 1e-2), "1",
+             "dopri5: local error allowed per step, |error| / (1 + |state|) on every state");
   sim.Finish();
 
   YamlSection init = top.Child("initial");

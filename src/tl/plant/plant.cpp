@@ -12,6 +12,9 @@ const char* ToString(PlantStatus s) {
     case PlantStatus::kNonFinite: return "non-finite state";
     case PlantStatus::kSingularAttitude: return "singular attitude (pitch at +-90 deg)";
     case PlantStatus::kCableCollapsed: return "cable length reached zero";
+    case PlantStatus::kStepLimit:
+      return "plant integrator's step fell below 1e-12 s or a tick took over 100000 steps (sim.plant_tolerance too "
+             "tight?)";
   }
   return "unknown";
 }
@@ -135,7 +138,8 @@ WinchStatus WinchAtState(const PlantParams& params, const StateVec& x, const Mat
 }  // namespace
 
 bool IsTruthPlant(const PlantParams& p) {
-  return p.rotor == RotorModel::kFlapping || p.cable == CableModel::kElastic || p.substeps > 1;
+  return p.rotor == RotorModel::kFlapping || p.cable == CableModel::kElastic || p.substeps > 1 ||
+         p.integrator == PlantIntegrator::kDopri5;
 }
 
 ExtraVec ExtraStatesHeldBy(const PlantParams& params, const StateVec& x, const Vec3& p_NS_N, double dlon, double dlat,
@@ -320,10 +324,183 @@ double LocateSwitch(const PlantParams& params, const DeckMotionParams& deck, con
   return b;
 }
 
+// The Dormand-Prince 5(4) tableau (Dormand and Prince, J. Comput. Appl. Math. 6, 1980):
+// nodes c, stages a, the fifth-order weights b (also stage 7: first same as last) and
+// the error weights b - b*, b* the embedded fourth-order ones.
+namespace dp {
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+}  // namespace dp
+
+// One Dormand-Prince 5(4) step of h from p0 (its derivative filled, in regime) at t0_s:
+// the fifth-order end in *p1 with its derivative (first same as last) and winch outputs,
+// and *err the local error estimate's max over the states of |error| / (1 + |state|).
+PlantStatus Dopri5Segment(const PlantParams& params, const DeckMotionParams& deck, const Inputs& u,
+                          const WinchRegime& regime, const TruthPoint& p0, double t0_s, double h, TruthPoint* p1,
+                          double* err) {
+  StateVec k2, k3, k4, k5, k6;
+  ExtraVec j2, j3, j4, j5, j6;
+  const StateVec& x = p0.x;
+  const ExtraVec& e = p0.e;
+  const StateVec& k1 = p0.x_dot;
+  const ExtraVec& j1 = p0.e_dot;
+  PlantStatus s;
+  const auto stage = [&](double c, const StateVec& xs, const ExtraVec& es, StateVec* k, ExtraVec* j) {
+    const AnchorAt a(deck, t0_s + c * h);
+    return TruthDerivative(params, xs, es, u, a.p_NS_N, a.v_NS_N, k, j, nullptr, regime);
+  };
+  using namespace dp;
+  if ((s = stage(c2, x + h * a21 * k1, e + h * a21 * j1, &k2, &j2)) != PlantStatus::kOk) return s;
+  if ((s = stage(c3, x + h * (a31 * k1 + a32 * k2), e + h * (a31 * j1 + a32 * j2), &k3, &j3)) != PlantStatus::kOk) {
+    return s;
+  }
+  if ((s = stage(c4, x + h * (a41 * k1 + a42 * k2 + a43 * k3), e + h * (a41 * j1 + a42 * j2 + a43 * j3), &k4,
+                 &j4)) != PlantStatus::kOk) {
+    return s;
+  }
+  if ((s = stage(c5, x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4),
+                 e + h * (a51 * j1 + a52 * j2 + a53 * j3 + a54 * j4), &k5, &j5)) != PlantStatus::kOk) {
+    return s;
+  }
+  if ((s = stage(1.0, x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5),
+                 e + h * (a61 * j1 + a62 * j2 + a63 * j3 + a64 * j4 + a65 * j5), &k6, &j6)) != PlantStatus::kOk) {
+    return s;
+  }
+  p1->x = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+  p1->e = e + h * (b1 * j1 + b3 * j3 + b4 * j4 + b5 * j5 + b6 * j6);
+  if (!p1->x.allFinite() || !p1->e.allFinite()) return PlantStatus::kNonFinite;
+  if ((s = Evaluate(params, u, AnchorAt(deck, t0_s + h), regime, p1)) != PlantStatus::kOk) return s;
+  const StateVec ex = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * p1->x_dot);
+  const ExtraVec ee = h * (e1 * j1 + e3 * j3 + e4 * j4 + e5 * j5 + e6 * j6 + e7 * p1->e_dot);
+  *err = std::max(
+      (ex.array().abs() / (1.0 + x.array().abs().max(p1->x.array().abs()))).maxCoeff(),
+      (ee.array().abs() / (1.0 + e.array().abs().max(p1->e.array().abs()))).maxCoeff());
+  return std::isfinite(*err) ? PlantStatus::kOk : PlantStatus::kNonFinite;
+}
+
+// The first of the winch's switches between p0 and p1 (a step of h from t0_s in regime,
+// p1 in other regimes, end): the fraction of the step to it and the regimes after it.
+double FirstSwitch(const PlantParams& params, const DeckMotionParams& deck, const Inputs& u,
+                   const WinchRegime& regime, double t0_s, double h, const TruthPoint& p0, const TruthPoint& p1,
+                   const WinchRegime& end, WinchRegime* next) {
+  double th = 1.0;
+  *next = regime;
+  if (end.cable != regime.cable) {
+    th = LocateSwitch(params, deck, u, regime, t0_s, h, p0, p1, CableStay);
+    next->cable = end.cable;
+  }
+  if (end.torque != regime.torque) {
+    const double th_t = LocateSwitch(params, deck, u, regime, t0_s, h, p0, p1, TorqueStay);
+    if (end.cable == regime.cable || th_t < th) {
+      *next = regime;
+      next->torque = end.torque;
+      th = th_t;
+    }
+  }
+  return th;
+}
+
+// TruthRk4Step with Dormand-Prince 5(4): steps of at most dt / substeps, each accepted
+// when its error is within params.tolerance, grown or shrunk by 0.9 err^(-1/5) (within
+// 0.2 and 5); on the rope, a step that ends in other regimes is redone to the first switch
+// as in RK4, and the next goes on in the new regimes.
+constexpr int kMaxDopri5Steps = 100000;  // a tick's accepted and rejected steps
+PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& deck, double t, double dt,
+                            const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out) {
+  const bool rope = params.cable == CableModel::kElastic;
+  const double h_max = dt / std::max(params.substeps, 1), t_end = t + dt;
+  PlantStatus s;
+  TruthPoint points[2];
+  TruthPoint *p0 = &points[0], *p1 = &points[1];
+  p0->x = *x;
+  p0->e = *e;
+  if ((s = Evaluate(params, u, AnchorAt(deck, t), {}, p0)) != PlantStatus::kOk) return s;
+  WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
+  int steps = 0, rejected = 0, cable_switches = 0, torque_switches = 0, switches_here = 0;
+  double tt = t, h = h_max, h_full = h_max;  // h_full: the step a switch cut short
+  bool to_switch = false;
+  WinchRegime next;
+  while (tt < t_end) {
+    // The step: to the tick's end when that is near, never past it.
+    if (!to_switch && tt + h > t_end - 1e-9 * dt) h = t_end - tt;
+    if (h < 1e-12 || steps + rejected > kMaxDopri5Steps) return PlantStatus::kStepLimit;
+    double err = 0.0;
+    if ((s = Dopri5Segment(params, deck, u, regime, *p0, tt, h, p1, &err)) != PlantStatus::kOk) return s;
+    const double grow = std::clamp(0.9 * std::pow(std::max(err / params.tolerance, 1e-10), -0.2), 0.2, 5.0);
+    if (err > params.tolerance) {
+      h *= grow;
+      to_switch = false;
+      ++rejected;
+      continue;
+    }
+    // Ending in other regimes: redo it up to the first switch.
+    if (!to_switch && rope && p1->winch.state_regime != regime && switches_here < kMaxWinchSwitches) {
+      h_full = h;
+      h *= FirstSwitch(params, deck, u, regime, tt, h, *p0, *p1, p1->winch.state_regime, &next);
+      to_switch = true;
+      // A switch at the step's start (the last one's location left the state a rounding
+      // short of it): take it here.
+      if (h < 1e-9 * dt) {
+        cable_switches += next.cable != regime.cable;
+        torque_switches += next.torque != regime.torque;
+        ++switches_here;
+        regime = next;
+        if ((s = Evaluate(params, u, AnchorAt(deck, tt), regime, p0)) != PlantStatus::kOk) return s;
+        to_switch = false;
+        h = h_full;
+      }
+      continue;
+    }
+    tt += h;
+    ++steps;
+    std::swap(p0, p1);
+    if (to_switch) {
+      cable_switches += next.cable != regime.cable;
+      torque_switches += next.torque != regime.torque;
+      ++switches_here;
+      regime = next;
+      if ((s = Evaluate(params, u, AnchorAt(deck, tt), regime, p0)) != PlantStatus::kOk) return s;
+      to_switch = false;
+      h = h_full;
+      continue;
+    }
+    switches_here = 0;
+    if (rope && p0->winch.state_regime != regime) {
+      regime = p0->winch.state_regime;
+      if ((s = Evaluate(params, u, AnchorAt(deck, tt), regime, p0)) != PlantStatus::kOk) return s;
+    }
+    h = std::min(h * grow, h_max);
+  }
+  // What the plant applies at the step's end.
+  if (out != nullptr) {
+    const AnchorAt a(deck, t_end);
+    const Mat3 R_NH = RotationFromEuler(Euler(p0->x));
+    out->cable = ComputeCable(params.heli, PosN(p0->x), R_NH, a.p_NS_N);
+    out->applied_tension_N = AppliedTension(params, p0->x, R_NH, out->cable, p0->e, u, a.v_NS_N);
+    out->winch = p0->winch;
+    out->cable_switches = cable_switches;
+    out->torque_switches = torque_switches;
+    out->steps = steps;
+    out->rejected_steps = rejected;
+  }
+  *x = p0->x;
+  *e = p0->e;
+  return PlantStatus::kOk;
+}
+
 }  // namespace
 
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t, double dt,
                          const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out) {
+  if (params.integrator == PlantIntegrator::kDopri5) return TruthDopri5Step(params, deck, t, dt, u, x, e, out);
   const int n = std::max(params.substeps, 1);
   const double h = dt / n;
   const bool rope = params.cable == CableModel::kElastic;

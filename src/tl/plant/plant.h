@@ -21,6 +21,11 @@ enum class RotorModel { kQuasiStatic, kFlapping };
 // its own loop (tl/plant/winch.h, docs/winch.md).
 enum class CableModel { kIdeal, kElastic };
 
+// The truth plant's integrator (sim.plant_integrator): classical RK4 at a fixed
+// sim.plant_substeps steps a tick, or Dormand-Prince 5(4), its step adapted to keep the
+// local error under sim.plant_tolerance and at most sim.dt_s / sim.plant_substeps.
+enum class PlantIntegrator { kRk4, kDopri5 };
+
 // Parameters of the plant: the truth model of the helicopter, its rotor, servos and tether.
 struct PlantParams {
   HelicopterParams heli;
@@ -30,6 +35,9 @@ struct PlantParams {
   bool servos_enabled = false;  // plant.servos.enabled: the commands pass through ServoStep
   ServoParams servos;
   int substeps = 1;        // RK4 sub-steps per sim.dt_s (sim.plant_substeps)
+  PlantIntegrator integrator = PlantIntegrator::kRk4;
+  double tolerance = 1e-8;  // Dormand-Prince: local error per step, max over the states of
+                            // |error| / (1 + |state|) (sim.plant_tolerance)
 };
 
 // The truth plant's states beyond the rigid body's 13: the rotor's [a, b, c, d] (rad;
@@ -55,7 +63,7 @@ struct CableGeometry {
   Vec3 l_H = Vec3::UnitZ();  // unit vector helicopter -> deck, body axes
 };
 
-enum class [[nodiscard]] PlantStatus { kOk, kNonFinite, kSingularAttitude, kCableCollapsed };
+enum class [[nodiscard]] PlantStatus { kOk, kNonFinite, kSingularAttitude, kCableCollapsed, kStepLimit };
 const char* ToString(PlantStatus s);
 
 // What the plant applied besides the state derivative.
@@ -65,7 +73,8 @@ struct PlantOutputs {
   WinchOutputs winch;              // the elastic cable's winch at this state (else default)
   int cable_switches = 0;          // TruthRk4Step: the rope's switches it stepped to (slack, taut)
   int torque_switches = 0;         // TruthRk4Step: the motor's torque limit's switches
-  int steps = 0;                   // TruthRk4Step: RK4 steps taken (sub-steps, and one more a switch)
+  int steps = 0;                   // TruthRk4Step: accepted steps (RK4: sub-steps, one more a switch)
+  int rejected_steps = 0;          // TruthRk4Step: Dormand-Prince's steps redone smaller
 };
 
 CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const Mat3& R_NH,

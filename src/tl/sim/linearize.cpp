@@ -51,8 +51,11 @@ std::vector<ClosedLoopMode> Modes(const Solver& es, const std::vector<std::strin
 }
 
 // The mean condition: a static level deck, the helicopter h_d above the anchor at rest.
+// The plant on RK4 at sim.plant_substeps: an adaptive step would make the loop's map
+// depend on the state through its step choices, which the differences would see.
 Scenario AtHover(Scenario s) {
   s.ship = DeckMotionParams{};
+  s.plant.integrator = PlantIntegrator::kRk4;
   s.initial.position_given = true;
   s.initial.position_m = Vec3(0.0, 0.0, -s.controller.h_d_m);
   s.initial.euler_rad.setZero();

@@ -429,6 +429,7 @@ class Loop {
       if (ps != PlantStatus::kOk) return Stop(ToString(ps));
       tension_N = po.applied_tension_N;
       res_.plant_steps += po.steps;
+      res_.plant_rejected_steps += po.rejected_steps;
       res_.cable_switches += po.cable_switches;
       res_.torque_switches += po.torque_switches;
     } else {
@@ -688,7 +689,10 @@ nlohmann::json SummaryObject(const Scenario& s, const RunResult& r) {
                 {"cable", s.plant.cable == CableModel::kElastic ? "elastic" : "ideal"},
                 {"servos", s.plant.servos_enabled},
                 {"substeps", s.plant.substeps},
+                {"integrator", s.plant.integrator == PlantIntegrator::kDopri5 ? "dopri5" : "rk4"},
+                {"tolerance", s.plant.tolerance},
                 {"steps", r.plant_steps},
+                {"rejected_steps", r.plant_rejected_steps},
                 {"switches", {{"rope", r.cable_switches}, {"torque", r.torque_switches}}}};
   j["cable"] = {{"slack_s", r.tether.slack_s},
                 {"peak_tension_N", r.tether.peak_tension_N},

@@ -36,9 +36,10 @@ struct RunResult {
   // The tether over the whole run, one entry a plant step: slack time, peak tension, and
   // the tension against the command while taut (the ideal cable: the command clamped at 0).
   WinchCounters tether;
-  // The plant's RK4 steps over the run (the paper's plant: one a tick), and the winch's
-  // switches the truth plant's steps were redone to.
-  long long plant_steps = 0, cable_switches = 0, torque_switches = 0;
+  // The plant's integrator over the run: its accepted and rejected steps (the paper's
+  // plant: one RK4 step a tick), and the winch's switches the truth plant's steps were
+  // redone to.
+  long long plant_steps = 0, plant_rejected_steps = 0, cable_switches = 0, torque_switches = 0;
   // Servo steps limited by rate and by travel, per channel (plant.servos.enabled).
   std::array<ServoSaturations, kServoChannels> servo_saturations{};
   // Measured runs: the deck filter's frequency estimates at the end (Hz), per channel
