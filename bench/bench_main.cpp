@@ -140,7 +140,7 @@ BENCHMARK(BM_RunPaperRealNoOutput)->Unit(benchmark::kMillisecond)->UseRealTime()
 void BM_RunIntegrator(benchmark::State& st, const char* scenario) {
   const long long k = st.range(0);
   const std::vector<std::string> sets =
-      k > 0 ? std::vector<std::string>{"sim.plant_substeps=" + std::to_string(k)}
+      k > 0 ? std::vector<std::string>{"sim.plant_integrator=rk4", "sim.plant_substeps=" + std::to_string(k)}
             : std::vector<std::string>{"sim.plant_integrator=dopri5", "sim.plant_substeps=2",
                                        "sim.plant_tolerance=1e" + std::to_string(k)};
   const tl::Scenario s = tl::LoadScenario(scenario, sets);

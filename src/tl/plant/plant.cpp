@@ -324,6 +324,31 @@ double LocateSwitch(const PlantParams& params, const DeckMotionParams& deck, con
   return b;
 }
 
+// A step's counts for PlantOutputs: switches located, steps accepted and redone.
+struct StepCounts {
+  int cable_switches, torque_switches, steps, rejected;
+};
+
+// What the plant applies at a step's end p (its winch outputs filled), the anchor at a:
+// the cable and its tension, from the state, or from p's winch outputs and cable (the rope's
+// last evaluation there, in the regime the state is in); and the step's counts.
+void EndOutputs(const PlantParams& params, const Inputs& u, const TruthPoint& p, const AnchorAt& a,
+                const CableGeometry* cable, const StepCounts& counts, PlantOutputs* out) {
+  if (cable != nullptr) {
+    out->cable = *cable;
+    out->applied_tension_N = p.winch.tension_N;
+  } else {
+    const Mat3 R_NH = RotationFromEuler(Euler(p.x));
+    out->cable = ComputeCable(params.heli, PosN(p.x), R_NH, a.p_NS_N);
+    out->applied_tension_N = AppliedTension(params, p.x, R_NH, out->cable, p.e, u, a.v_NS_N);
+  }
+  out->winch = p.winch;
+  out->cable_switches = counts.cable_switches;
+  out->torque_switches = counts.torque_switches;
+  out->steps = counts.steps;
+  out->rejected_steps = counts.rejected;
+}
+
 // The Dormand-Prince 5(4) tableau (Dormand and Prince, J. Comput. Appl. Math. 6, 1980):
 // nodes c, stages a, the fifth-order weights b (also stage 7: first same as last) and
 // the error weights b - b*, b* the embedded fourth-order ones.
@@ -428,6 +453,16 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
   double tt = t, h = h_max, h_full = h_max;  // h_full: the step a switch cut short
   bool to_switch = false;
   WinchRegime next;
+  // At the switch to next: count it, go on in it from p0 with the step it cut short.
+  const auto take_switch = [&]() {
+    cable_switches += next.cable != regime.cable;
+    torque_switches += next.torque != regime.torque;
+    ++switches_here;
+    regime = next;
+    to_switch = false;
+    h = h_full;
+    return Evaluate(params, u, AnchorAt(deck, tt), regime, p0);
+  };
   while (tt < t_end) {
     // The step: to the tick's end when that is near, never past it.
     if (!to_switch && tt + h > t_end - 1e-9 * dt) h = t_end - tt;
@@ -448,28 +483,14 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
       to_switch = true;
       // A switch at the step's start (the last one's location left the state a rounding
       // short of it): take it here.
-      if (h < 1e-9 * dt) {
-        cable_switches += next.cable != regime.cable;
-        torque_switches += next.torque != regime.torque;
-        ++switches_here;
-        regime = next;
-        if ((s = Evaluate(params, u, AnchorAt(deck, tt), regime, p0)) != PlantStatus::kOk) return s;
-        to_switch = false;
-        h = h_full;
-      }
+      if (h < 1e-9 * dt && (s = take_switch()) != PlantStatus::kOk) return s;
       continue;
     }
     tt += h;
     ++steps;
     std::swap(p0, p1);
     if (to_switch) {
-      cable_switches += next.cable != regime.cable;
-      torque_switches += next.torque != regime.torque;
-      ++switches_here;
-      regime = next;
-      if ((s = Evaluate(params, u, AnchorAt(deck, tt), regime, p0)) != PlantStatus::kOk) return s;
-      to_switch = false;
-      h = h_full;
+      if ((s = take_switch()) != PlantStatus::kOk) return s;
       continue;
     }
     switches_here = 0;
@@ -481,15 +502,8 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
   }
   // What the plant applies at the step's end.
   if (out != nullptr) {
-    const AnchorAt a(deck, t_end);
-    const Mat3 R_NH = RotationFromEuler(Euler(p0->x));
-    out->cable = ComputeCable(params.heli, PosN(p0->x), R_NH, a.p_NS_N);
-    out->applied_tension_N = AppliedTension(params, p0->x, R_NH, out->cable, p0->e, u, a.v_NS_N);
-    out->winch = p0->winch;
-    out->cable_switches = cable_switches;
-    out->torque_switches = torque_switches;
-    out->steps = steps;
-    out->rejected_steps = rejected;
+    EndOutputs(params, u, *p0, AnchorAt(deck, t_end), nullptr, {cable_switches, torque_switches, steps, rejected},
+               out);
   }
   *x = p0->x;
   *e = p0->e;
@@ -545,23 +559,10 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
       const WinchRegime end = p1->winch.state_regime;
       if (end == regime || switches == kMaxWinchSwitches) break;
       if (last && (s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
-      // The first switch: the rope's or the torque limit's, whichever comes first.
-      double th = 1.0;
-      WinchRegime next = regime;
-      if (end.cable != regime.cable) {
-        th = LocateSwitch(params, deck, u, regime, t_seg, h_seg, *p0, *p1, CableStay);
-        next.cable = end.cable;
-      }
-      if (end.torque != regime.torque) {
-        const double th_t = LocateSwitch(params, deck, u, regime, t_seg, h_seg, *p0, *p1, TorqueStay);
-        if (end.cable == regime.cable || th_t < th) {
-          next = regime;
-          next.torque = end.torque;
-          th = th_t;
-        }
-      }
-      // Step to it in these regimes, then on in the new ones to the sub-step's end.
-      const double h_to = th * h_seg;
+      // The first switch, then: step to it in these regimes, and on in the new ones to the
+      // sub-step's end.
+      WinchRegime next;
+      const double h_to = FirstSwitch(params, deck, u, regime, t_seg, h_seg, *p0, *p1, end, &next) * h_seg;
       if ((s = Rk4Segment(params, u, regime, *p0, h_to, AnchorAt(deck, t_seg + 0.5 * h_to),
                           AnchorAt(deck, t_seg + h_to), &p0->x, &p0->e)) != PlantStatus::kOk) {
         return s;
@@ -587,18 +588,8 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   // What the plant applies at the step's end: the cable and its tension (for the counters;
   // on the rope, from its last evaluation there when it was in the regime it held).
   if (out != nullptr) {
-    if (rope && p0->winch.state_regime == regime) {
-      out->cable = end_cable;
-      out->applied_tension_N = p0->winch.tension_N;
-    } else {
-      const Mat3 R_NH = RotationFromEuler(Euler(p0->x));
-      out->cable = ComputeCable(params.heli, PosN(p0->x), R_NH, a1.p_NS_N);
-      out->applied_tension_N = AppliedTension(params, p0->x, R_NH, out->cable, p0->e, u, a1.v_NS_N);
-    }
-    out->winch = p0->winch;
-    out->cable_switches = cable_switches;
-    out->torque_switches = torque_switches;
-    out->steps = n + cable_switches + torque_switches;
+    EndOutputs(params, u, *p0, a1, rope && p0->winch.state_regime == regime ? &end_cable : nullptr,
+               {cable_switches, torque_switches, n + cable_switches + torque_switches, 0}, out);
   }
   *x = p0->x;
   *e = p0->e;
