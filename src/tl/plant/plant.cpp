@@ -439,7 +439,7 @@ double FirstSwitch(const PlantParams& params, const DeckMotionParams& deck, cons
 // as in RK4, and the next goes on in the new regimes.
 constexpr int kMaxDopri5Steps = 100000;  // a tick's accepted and rejected steps
 PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& deck, double t, double dt,
-                            const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out) {
+                            const Inputs& u, double first_step_s, StateVec* x, ExtraVec* e, PlantOutputs* out) {
   const bool rope = params.cable == CableModel::kElastic;
   const double h_max = dt / std::max(params.substeps, 1), t_end = t + dt;
   PlantStatus s;
@@ -450,8 +450,10 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
   if ((s = Evaluate(params, u, AnchorAt(deck, t), {}, p0)) != PlantStatus::kOk) return s;
   WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
   int steps = 0, rejected = 0, cable_switches = 0, torque_switches = 0, switches_here = 0;
-  double tt = t, h = h_max, h_full = h_max;  // h_full: the step a switch cut short
-  bool to_switch = false;
+  // h: the step to try; h_full: the step a switch cut short; h_free: the controller's step
+  // before the last was cut to the tick's end (the next tick's first).
+  double tt = t, h = first_step_s > 0.0 ? std::min(first_step_s, h_max) : h_max, h_full = h, h_free = h;
+  bool to_switch = false, clipped = false;
   WinchRegime next;
   // At the switch to next: count it, go on in it from p0 with the step it cut short.
   const auto take_switch = [&]() {
@@ -465,14 +467,18 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
   };
   while (tt < t_end) {
     // The step: to the tick's end when that is near, never past it.
-    if (!to_switch && tt + h > t_end - 1e-9 * dt) h = t_end - tt;
+    if (!to_switch && tt + h > t_end - 1e-9 * dt) {
+      h_free = h;
+      clipped = true;
+      h = t_end - tt;
+    }
     if (h < 1e-12 || steps + rejected > kMaxDopri5Steps) return PlantStatus::kStepLimit;
     double err = 0.0;
     if ((s = Dopri5Segment(params, deck, u, regime, *p0, tt, h, p1, &err)) != PlantStatus::kOk) return s;
     const double grow = std::clamp(0.9 * std::pow(std::max(err / params.tolerance, 1e-10), -0.2), 0.2, 5.0);
     if (err > params.tolerance) {
       h *= grow;
-      to_switch = false;
+      to_switch = clipped = false;
       ++rejected;
       continue;
     }
@@ -499,11 +505,14 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
       if ((s = Evaluate(params, u, AnchorAt(deck, tt), regime, p0)) != PlantStatus::kOk) return s;
     }
     h = std::min(h * grow, h_max);
+    h_free = clipped ? std::max(h_free, h) : h;
+    clipped = false;
   }
   // What the plant applies at the step's end.
   if (out != nullptr) {
     EndOutputs(params, u, *p0, AnchorAt(deck, t_end), nullptr, {cable_switches, torque_switches, steps, rejected},
                out);
+    out->next_step_s = std::min(h_free, h_max);
   }
   *x = p0->x;
   *e = p0->e;
@@ -513,8 +522,10 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
 }  // namespace
 
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t, double dt,
-                         const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out) {
-  if (params.integrator == PlantIntegrator::kDopri5) return TruthDopri5Step(params, deck, t, dt, u, x, e, out);
+                         const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out, double first_step_s) {
+  if (params.integrator == PlantIntegrator::kDopri5) {
+    return TruthDopri5Step(params, deck, t, dt, u, first_step_s, x, e, out);
+  }
   const int n = std::max(params.substeps, 1);
   const double h = dt / n;
   const bool rope = params.cable == CableModel::kElastic;

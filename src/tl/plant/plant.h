@@ -75,6 +75,7 @@ struct PlantOutputs {
   int torque_switches = 0;         // TruthRk4Step: the motor's torque limit's switches
   int steps = 0;                   // TruthRk4Step: accepted steps (RK4: sub-steps, one more a switch)
   int rejected_steps = 0;          // TruthRk4Step: Dormand-Prince's steps redone smaller
+  double next_step_s = 0.0;        // TruthRk4Step, Dormand-Prince: the step to try first next tick
 };
 
 CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const Mat3& R_NH,
@@ -118,9 +119,11 @@ double AppliedTension(const PlantParams& params, const StateVec& x, const Mat3& 
 // sub-step takes the regime its start is in), so that the snap-taut jump, the slack kink
 // and the torque limit's kinks keep RK4's fourth order (docs/truth-plant.md).
 // out (may be null) receives what the plant applied at the end of the step. On a non-ok
-// status x and e are left unchanged.
+// status x and e are left unchanged. first_step_s: Dormand-Prince's first step to try
+// (0: dt / substeps), as out->next_step_s of the tick before proposes it.
 inline constexpr int kMaxWinchSwitches = 8;
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t_s, double dt_s,
-                         const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out = nullptr);
+                         const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out = nullptr,
+                         double first_step_s = 0.0);
 
 }  // namespace tl

@@ -425,9 +425,10 @@ class Loop {
     double tension_N = std::max(u_.tension_N, 0.0);
     if (IsTruthPlant(s_.plant)) {
       PlantOutputs po;
-      const PlantStatus ps = TruthRk4Step(s_.plant, s_.ship, t_, s_.sim.dt_s, u_, &x_, &e_, &po);
+      const PlantStatus ps = TruthRk4Step(s_.plant, s_.ship, t_, s_.sim.dt_s, u_, &x_, &e_, &po, plant_step_s_);
       if (ps != PlantStatus::kOk) return Stop(ToString(ps));
       tension_N = po.applied_tension_N;
+      plant_step_s_ = po.next_step_s;
       res_.plant_steps += po.steps;
       res_.plant_rejected_steps += po.rejected_steps;
       res_.cable_switches += po.cable_switches;
@@ -447,6 +448,7 @@ class Loop {
   const double max_att_err_rad_;
   StateVec x_;
   ExtraVec e_ = ExtraVec::Zero();   // the truth plant's rotor and winch states
+  double plant_step_s_ = 0.0;       // Dormand-Prince: the step to try first (0: the largest)
   std::optional<ServoState> servo_;  // plant.servos.enabled
   std::optional<Autopilot> autopilot_;
   std::optional<Sensing> sensing_;
