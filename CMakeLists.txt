@@ -35,6 +35,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(GSL 2 REQUIRED)  # the sea's spectra (integration) and, later, the recorded deck's splines
 find_package(GTest REQUIRED)
 
 add_subdirectory(src/tl)

@@ -5,9 +5,10 @@
 # report: Node.js and npm (build time: npm ci, esbuild) and Chromium (browser tests).
 # Fuzzing (scripts/fuzz.sh): clang 14 and its compiler-rt (libFuzzer, ASan, UBSan).
 # Campaigns (tetherland sweep): SQLite, and Open MPI (mpirun) for --mpi.
+# The sea (issue 12): GSL (spectral integration).
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-      libsqlite3-dev libopenmpi-dev openmpi-bin
+      libsqlite3-dev libopenmpi-dev openmpi-bin libgsl-dev
       libgtest-dev libbenchmark-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core
       libpng-dev chromium clang-14 libclang-rt-14-dev)
 # Node.js and npm only when missing: a Node.js from another source brings its own npm,
