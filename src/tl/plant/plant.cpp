@@ -104,10 +104,6 @@ PlantStatus Rk4Step(const PlantParams& params, const DeckMotionParams& deck, dou
   return PlantStatus::kOk;
 }
 
-}  // namespace tl
-
-namespace tl {
-
 namespace {
 
 // d/dt of the straight cable's length (m/s): the anchor's velocity against the attachment
@@ -149,8 +145,8 @@ ExtraVec ExtraStatesHeldBy(const PlantParams& params, const StateVec& x, const V
     e.segment<4>(xidx::kRotor) = RotorSteadyState(params.heli, dlat, dlon, RateH(x)[0], RateH(x)[1]);
   }
   if (params.cable == CableModel::kElastic) {
-    const CableGeometry c = ComputeCable(params.heli, PosN(x), RotationFromEuler(Euler(x)), p_NS_N);
-    e.segment<3>(xidx::kWinch) = WinchStateAtTension(params.winch, c.length_m, tension_N);
+    const StateGeometry g(params.heli, x, p_NS_N);
+    e.segment<3>(xidx::kWinch) = WinchStateAtTension(params.winch, g.cable.length_m, tension_N);
   }
   return e;
 }
@@ -210,19 +206,20 @@ double AppliedTension(const PlantParams& params, const StateVec& x, const Mat3& 
 double AppliedTension(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u,
                       const Vec3& p_NS_N, const Vec3& v_NS_N) {
   if (params.cable != CableModel::kElastic) return std::max(u.tension_N, 0.0);
-  const Mat3 R_NH = RotationFromEuler(Euler(x));
-  return AppliedTension(params, x, R_NH, ComputeCable(params.heli, PosN(x), R_NH, p_NS_N), e, u, v_NS_N);
+  const StateGeometry g(params.heli, x, p_NS_N);
+  return AppliedTension(params, x, g.R_NH, g.cable, e, u, v_NS_N);
 }
 
 namespace {
 
-// The truth plant's full state (x, e), its derivative there, and the winch's outputs
-// (regimes and their margins; default on the ideal cable).
+// The truth plant's full state (x, e), its derivative there, its cable, and the winch's
+// outputs (regimes and their margins; default on the ideal cable).
 struct TruthPoint {
   StateVec x;
   ExtraVec e;
   StateVec x_dot;
   ExtraVec e_dot;
+  CableGeometry cable;
   WinchOutputs winch;
 };
 
@@ -239,6 +236,7 @@ PlantStatus Evaluate(const PlantParams& params, const Inputs& u, const AnchorAt&
   PlantOutputs po;
   const PlantStatus s =
       TruthDerivative(params, pt->x, pt->e, u, a.p_NS_N, a.v_NS_N, &pt->x_dot, &pt->e_dot, &po, regime);
+  pt->cable = po.cable;
   pt->winch = po.winch;
   return s;
 }
@@ -248,12 +246,12 @@ PlantStatus Evaluate(const PlantParams& params, const Inputs& u, const AnchorAt&
 // false if it cannot be evaluated.
 bool WinchAt(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u, const AnchorAt& a,
              const WinchRegime& regime, WinchOutputs* out, CableGeometry* cable = nullptr) {
-  const Mat3 R_NH = RotationFromEuler(Euler(x));
-  const CableGeometry c = ComputeCable(params.heli, PosN(x), R_NH, a.p_NS_N);
-  if (cable != nullptr) *cable = c;
+  const StateGeometry g(params.heli, x, a.p_NS_N);
+  if (cable != nullptr) *cable = g.cable;
   WinchStateVec ws_dot;
   double tension_N = 0.0;
-  return WinchAtState(params, x, R_NH, c, e, u, a.v_NS_N, regime, &ws_dot, &tension_N, out) == WinchStatus::kOk;
+  return WinchAtState(params, x, g.R_NH, g.cable, e, u, a.v_NS_N, regime, &ws_dot, &tension_N, out) ==
+         WinchStatus::kOk;
 }
 
 // One classical RK4 step of h from p0 (its derivative filled, in regime) to *x1, *e1,
@@ -329,18 +327,18 @@ struct StepCounts {
   int cable_switches, torque_switches, steps, rejected;
 };
 
-// What the plant applies at a step's end p (its winch outputs filled), the anchor at a:
-// the cable and its tension, from the state, or from p's winch outputs and cable (the rope's
-// last evaluation there, in the regime the state is in); and the step's counts.
-void EndOutputs(const PlantParams& params, const Inputs& u, const TruthPoint& p, const AnchorAt& a,
-                const CableGeometry* cable, const StepCounts& counts, PlantOutputs* out) {
-  if (cable != nullptr) {
-    out->cable = *cable;
+// What the plant applies at a step's end p, the anchor at a: the cable and its tension,
+// from p's cable and winch outputs when they are the rope's last evaluation there in the
+// regime the state is in (evaluated), else from the state; and the step's counts.
+void EndOutputs(const PlantParams& params, const Inputs& u, const TruthPoint& p, const AnchorAt& a, bool evaluated,
+                const StepCounts& counts, PlantOutputs* out) {
+  if (evaluated) {
+    out->cable = p.cable;
     out->applied_tension_N = p.winch.tension_N;
   } else {
-    const Mat3 R_NH = RotationFromEuler(Euler(p.x));
-    out->cable = ComputeCable(params.heli, PosN(p.x), R_NH, a.p_NS_N);
-    out->applied_tension_N = AppliedTension(params, p.x, R_NH, out->cable, p.e, u, a.v_NS_N);
+    const StateGeometry g(params.heli, p.x, a.p_NS_N);
+    out->cable = g.cable;
+    out->applied_tension_N = AppliedTension(params, p.x, g.R_NH, g.cable, p.e, u, a.v_NS_N);
   }
   out->winch = p.winch;
   out->cable_switches = counts.cable_switches;
@@ -378,8 +376,10 @@ PlantStatus Dopri5Segment(const PlantParams& params, const DeckMotionParams& dec
   const StateVec& k1 = p0.x_dot;
   const ExtraVec& j1 = p0.e_dot;
   PlantStatus s;
+  // Stage 6 and the end (stage 7) share the anchor at t0 + h.
+  const AnchorAt end(deck, t0_s + h);
   const auto stage = [&](double c, const StateVec& xs, const ExtraVec& es, StateVec* k, ExtraVec* j) {
-    const AnchorAt a(deck, t0_s + c * h);
+    const AnchorAt a = c == 1.0 ? end : AnchorAt(deck, t0_s + c * h);
     return TruthDerivative(params, xs, es, u, a.p_NS_N, a.v_NS_N, k, j, nullptr, regime);
   };
   using namespace dp;
@@ -402,7 +402,7 @@ PlantStatus Dopri5Segment(const PlantParams& params, const DeckMotionParams& dec
   p1->x = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
   p1->e = e + h * (b1 * j1 + b3 * j3 + b4 * j4 + b5 * j5 + b6 * j6);
   if (!p1->x.allFinite() || !p1->e.allFinite()) return PlantStatus::kNonFinite;
-  if ((s = Evaluate(params, u, AnchorAt(deck, t0_s + h), regime, p1)) != PlantStatus::kOk) return s;
+  if ((s = Evaluate(params, u, end, regime, p1)) != PlantStatus::kOk) return s;
   const StateVec ex = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * p1->x_dot);
   const ExtraVec ee = h * (e1 * j1 + e3 * j3 + e4 * j4 + e5 * j5 + e6 * j6 + e7 * p1->e_dot);
   *err = std::max(
@@ -510,8 +510,8 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const DeckMotionParams& d
   }
   // What the plant applies at the step's end.
   if (out != nullptr) {
-    EndOutputs(params, u, *p0, AnchorAt(deck, t_end), nullptr, {cable_switches, torque_switches, steps, rejected},
-               out);
+    EndOutputs(params, u, *p0, AnchorAt(deck, t_end), rope && p0->winch.state_regime == regime,
+               {cable_switches, torque_switches, steps, rejected}, out);
     out->next_step_s = std::min(h_free, h_max);
   }
   *x = p0->x;
@@ -534,7 +534,6 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   // The start and its derivative; on the rope, the regimes the state is in.
   TruthPoint points[2];  // the step's start and end, swapped by pointer
   TruthPoint *p0 = &points[0], *p1 = &points[1];
-  CableGeometry end_cable;  // the rope's at the last step's end
   int cable_switches = 0, torque_switches = 0;
   p0->x = *x;
   p0->e = *e;
@@ -564,7 +563,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     for (int switches = 0;; ++switches) {
       if (!last) {
         if ((s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
-      } else if (!WinchAt(params, p1->x, p1->e, u, a1, regime, &p1->winch, &end_cable)) {
+      } else if (!WinchAt(params, p1->x, p1->e, u, a1, regime, &p1->winch, &p1->cable)) {
         return PlantStatus::kNonFinite;
       }
       const WinchRegime end = p1->winch.state_regime;
@@ -599,7 +598,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   // What the plant applies at the step's end: the cable and its tension (for the counters;
   // on the rope, from its last evaluation there when it was in the regime it held).
   if (out != nullptr) {
-    EndOutputs(params, u, *p0, a1, rope && p0->winch.state_regime == regime ? &end_cable : nullptr,
+    EndOutputs(params, u, *p0, a1, rope && p0->winch.state_regime == regime,
                {cable_switches, torque_switches, n + cable_switches + torque_switches, 0}, out);
   }
   *x = p0->x;

@@ -7,21 +7,19 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tl/common/bad_value.h"
+
 namespace tl {
 
 namespace {
 
 constexpr double kMinPaidOut_m = 1e-3;  // below this the drum has reeled in the whole cable
 
-[[noreturn]] void Bad(const char* key, double value, const char* why) {
-  throw std::invalid_argument(std::string(key) + ": " + std::to_string(value) + ": " + why);
-}
-
 // Refuses a non-finite value, or one not above (strict) / not at least (!strict) lo.
 void Check(const char* key, double value, double lo, bool strict) {
-  if (!std::isfinite(value)) Bad(key, value, "must be finite");
+  if (!std::isfinite(value)) ThrowBadValue(key, value, "must be finite");
   if (strict ? !(value > lo) : !(value >= lo)) {
-    Bad(key, value, strict ? (lo == 0.0 ? "must be > 0" : "out of range")
+    ThrowBadValue(key, value, strict ? (lo == 0.0 ? "must be > 0" : "out of range")
                            : (lo == 0.0 ? "must be >= 0" : "out of range"));
   }
 }
@@ -60,7 +58,7 @@ WinchPlant MakeWinchPlant(const WinchCableParams& in) {
   Check("plant.winch.speed_max_radps", w.speed_max_radps, 0.0, true);
   Check("plant.winch.speed_cutback_radps", w.speed_cutback_radps, 0.0, true);
   if (w.speed_cutback_radps > w.speed_max_radps) {
-    Bad("plant.winch.speed_cutback_radps", w.speed_cutback_radps,
+    ThrowBadValue("plant.winch.speed_cutback_radps", w.speed_cutback_radps,
         "must be <= plant.winch.speed_max_radps");
   }
   Check("plant.winch.loop_bandwidth_radps", w.loop_bandwidth_radps, 0.0, true);
@@ -81,12 +79,12 @@ WinchPlant MakeWinchPlant(const WinchCableParams& in) {
   out.gains.kp = (J * a1 - r * cd * out.gains.ki) / (r * k) - r;
   out.gains.dc_Nms = J * a2 - r * cd * (r + out.gains.kp) - w.friction_Nms;
   if (!(r + out.gains.kp > 0.0)) {
-    Bad("plant.winch.loop_bandwidth_radps", wn,
+    ThrowBadValue("plant.winch.loop_bandwidth_radps", wn,
         "too low for this cable and drum: the loop would need Kp <= -r (raise it, or lower "
         "plant.tether.damping_Ns)");
   }
   if (!std::isfinite(out.gains.kp + out.gains.ki + out.gains.dc_Nms)) {
-    Bad("plant.winch.loop_bandwidth_radps", wn, "gives non-finite loop gains");
+    ThrowBadValue("plant.winch.loop_bandwidth_radps", wn, "gives non-finite loop gains");
   }
   return out;
 }

@@ -10,13 +10,11 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
+#include "tl/common/bad_value.h"
+
 namespace tl {
 
 namespace {
-
-[[noreturn]] void Bad(const char* key, double value, const char* why) {
-  throw std::invalid_argument(std::string(key) + ": " + std::to_string(value) + ": " + why);
-}
 
 // The spectrum's shape before normalisation: Pierson-Moskowitz in Hs and wp,
 // (5/16) Hs^2 wp^4 w^-5 exp(-5/4 (wp/w)^4), whose m0 is Hs^2/16 exactly, times JONSWAP's
@@ -60,11 +58,13 @@ double Moment(const WaveSpectrumParams& p, double wp, double scale, int n) {
 }  // namespace
 
 WaveSpectrum MakeWaveSpectrum(const WaveSpectrumParams& p) {
-  if (!(std::isfinite(p.Hs_m) && p.Hs_m > 0.0)) Bad("Hs_m", p.Hs_m, "must be finite and > 0");
-  if (!(std::isfinite(p.Tp_s) && p.Tp_s > 0.0)) Bad("Tp_s", p.Tp_s, "must be finite and > 0");
-  if (!(std::isfinite(p.gamma) && p.gamma >= 1.0 && p.gamma <= 20.0)) Bad("gamma", p.gamma, "must be in [1, 20]");
-  if (!(std::isfinite(p.sigma_below) && p.sigma_below > 0.0)) Bad("sigma_below", p.sigma_below, "must be > 0");
-  if (!(std::isfinite(p.sigma_above) && p.sigma_above > 0.0)) Bad("sigma_above", p.sigma_above, "must be > 0");
+  if (!(std::isfinite(p.Hs_m) && p.Hs_m > 0.0)) ThrowBadValue("Hs_m", p.Hs_m, "must be finite and > 0");
+  if (!(std::isfinite(p.Tp_s) && p.Tp_s > 0.0)) ThrowBadValue("Tp_s", p.Tp_s, "must be finite and > 0");
+  if (!(std::isfinite(p.gamma) && p.gamma >= 1.0 && p.gamma <= 20.0)) {
+    ThrowBadValue("gamma", p.gamma, "must be in [1, 20]");
+  }
+  if (!(std::isfinite(p.sigma_below) && p.sigma_below > 0.0)) ThrowBadValue("sigma_below", p.sigma_below, "must be > 0");
+  if (!(std::isfinite(p.sigma_above) && p.sigma_above > 0.0)) ThrowBadValue("sigma_above", p.sigma_above, "must be > 0");
   WaveSpectrum s;
   s.params = p;
   s.wp_radps = 2.0 * std::numbers::pi / p.Tp_s;
