@@ -87,9 +87,7 @@ Inputs HoverCommand(const Scenario& s) {
 Eigen::VectorXd HoverLoopState(const Scenario& s, const Inputs& u) {
   const LoopStateLayout l(s);
   Eigen::VectorXd z = InitialLoopState(s);
-  const ExtraVec e = ExtraStatesHeldBy(s.plant, z.head<13>(), Vec3::Zero(), u.a, u.b, std::max(u.tension_N, 1e-3));
-  if (l.rotor >= 0) z.segment<4>(l.rotor) = e.segment<4>(xidx::kRotor);
-  if (l.winch >= 0) z.segment<3>(l.winch) = e.segment<3>(xidx::kWinch);
+  l.SetExtra(ExtraStatesHeldBy(s.plant, z.head<13>(), Vec3::Zero(), u.a, u.b, std::max(u.tension_N, 1e-3)), &z);
   if (l.servos >= 0) z.segment<4>(l.servos) << u.a, u.b, u.dcol, u.dped;
   for (int i = l.pending; i >= 0 && i < l.size; i += 5) z.segment<5>(i) << u.a, u.b, u.dcol, u.dped, u.tension_N;
   return z;
@@ -153,16 +151,13 @@ PlantLinearization LinearizePlant(Scenario s) {
   const auto f = [&](const Eigen::VectorXd& z) {
     const StateVec x = z.head<13>();
     StateVec xd;
-    ExtraVec e = ExtraVec::Zero(), ed;
-    if (l.rotor >= 0) e.segment<4>(xidx::kRotor) = z.segment<4>(l.rotor);
-    if (l.winch >= 0) e.segment<3>(xidx::kWinch) = z.segment<3>(l.winch);
-    if (TruthDerivative(s.plant, x, e, u, anchor, anchor_v, &xd, &ed) != PlantStatus::kOk) {
+    ExtraVec ed;
+    if (TruthDerivative(s.plant, x, l.Extra(z), u, anchor, anchor_v, &xd, &ed) != PlantStatus::kOk) {
       throw std::runtime_error("linearize: the plant's derivative failed at hover");
     }
     Eigen::VectorXd out(l.size);
     out.head<13>() = xd;
-    if (l.rotor >= 0) out.segment<4>(l.rotor) = ed.segment<4>(xidx::kRotor);
-    if (l.winch >= 0) out.segment<3>(l.winch) = ed.segment<3>(xidx::kWinch);
+    l.SetExtra(ed, &out);
     return out;
   };
   PlantLinearization lin;

@@ -179,8 +179,7 @@ class Loop {
     const LoopStateLayout l(s_);
     Eigen::VectorXd z(l.size);
     z.head<13>() = x_;
-    if (l.rotor >= 0) z.segment<4>(l.rotor) = e_.segment<4>(xidx::kRotor);
-    if (l.winch >= 0) z.segment<3>(l.winch) = e_.segment<3>(xidx::kWinch);
+    l.SetExtra(e_, &z);
     const ActuatorState& a = ended_ ? end_actuators_ : actuators_now();
     if (l.servos >= 0) {
       for (int j = 0; j < kServoChannels; ++j) z[l.servos + j] = a.servo[j];
@@ -196,8 +195,7 @@ class Loop {
   void SetState(const Eigen::VectorXd& z) {
     const LoopStateLayout l(s_);
     x_ = z.head<13>();
-    if (l.rotor >= 0) e_.segment<4>(xidx::kRotor) = z.segment<4>(l.rotor);
-    if (l.winch >= 0) e_.segment<3>(xidx::kWinch) = z.segment<3>(l.winch);
+    e_ = l.Extra(z);
     if (l.servos >= 0) {
       for (int j = 0; j < kServoChannels; ++j) servo_->position[j] = z[l.servos + j];
     }
@@ -509,6 +507,18 @@ LoopStateLayout::LoopStateLayout(const Scenario& s) {
   servos = part(s.plant.servos_enabled, kServoChannels);
   const long long in_flight = s.open_loop.empty() ? s.latency_ticks : 0;
   pending = part(in_flight > 0, 5 * static_cast<int>(in_flight));
+}
+
+ExtraVec LoopStateLayout::Extra(const Eigen::VectorXd& z) const {
+  ExtraVec e = ExtraVec::Zero();
+  if (rotor >= 0) e.segment<4>(xidx::kRotor) = z.segment<4>(rotor);
+  if (winch >= 0) e.segment<3>(xidx::kWinch) = z.segment<3>(winch);
+  return e;
+}
+
+void LoopStateLayout::SetExtra(const ExtraVec& e, Eigen::VectorXd* z) const {
+  if (rotor >= 0) z->segment<4>(rotor) = e.segment<4>(xidx::kRotor);
+  if (winch >= 0) z->segment<3>(winch) = e.segment<3>(xidx::kWinch);
 }
 
 std::vector<std::string> LoopStateNames(const Scenario& s) {

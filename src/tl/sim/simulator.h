@@ -82,6 +82,10 @@ struct LoopStateLayout {
   int pending = -1;  // 5 values (a, b, dcol, dped, F) a command in flight
   int size = 13;
   explicit LoopStateLayout(const Scenario& s);
+  // The truth plant's extra states (the rotor's and the winch's, zero where absent) out of
+  // the loop's state z, and into it.
+  ExtraVec Extra(const Eigen::VectorXd& z) const;
+  void SetExtra(const ExtraVec& e, Eigen::VectorXd* z) const;
 };
 // The loop's state at the start of a run of s, as Simulate starts it.
 Eigen::VectorXd InitialLoopState(const Scenario& s);
