@@ -966,11 +966,7 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
     // The autopilot's own checks (its LLC, HLC and cyclic map), so that a run never fails
     // on its configuration (the navigator's are ReadSensing's).
     try {
-      AutopilotParams ap;
-      ap.controller = s.controller;
-      ap.hlc_every = s.hlc_every;
-      ap.llc_every = s.llc_every;
-      const Autopilot autopilot(ap);
+      const Autopilot autopilot(AutopilotParamsOf(s));
     } catch (const std::invalid_argument& e) {
       throw ConfigError(top.Where(YAML::Node(), "controller") + ": controller: " + e.what());
     }
@@ -1067,6 +1063,14 @@ ScenarioSource ReadScenarioSource(const std::string& arg) {
 }
 
 }  // namespace
+
+AutopilotParams AutopilotParamsOf(const Scenario& s) {
+  AutopilotParams p;
+  p.controller = s.controller;
+  p.hlc_every = s.hlc_every;
+  p.llc_every = s.llc_every;
+  return p;
+}
 
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
                           const std::string& base_dir, const std::string& name,

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tl/autopilot/autopilot.h"
 #include "tl/config/inputs_csv.h"
 #include "tl/config/yaml_reader.h"
 #include "tl/control/controller_types.h"
@@ -84,6 +85,9 @@ using KeyValues = std::map<std::string, std::vector<double>>;
 Scenario LoadScenarioText(const std::string& yaml, const std::string& file,
                           const std::string& base_dir, const std::string& name,
                           const std::vector<std::string>& overrides = {}, KeyValues* values = nullptr);
+// The Autopilot's parameters for s: its controller and rates (no navigator: on sensors
+// the loop adds s.sensing.navigator).
+AutopilotParams AutopilotParamsOf(const Scenario& s);
 // A built-in name (see BuiltinScenarios) or a path to a YAML file.
 Scenario LoadScenario(const std::string& name_or_path,
                       const std::vector<std::string>& overrides = {}, KeyValues* values = nullptr);

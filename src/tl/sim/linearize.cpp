@@ -67,11 +67,7 @@ Scenario AtHover(Scenario s) {
 
 // The autopilot's command at hover (s at AtHover), on the true state: its first tick.
 Inputs HoverCommand(const Scenario& s) {
-  AutopilotParams ap;
-  ap.controller = s.controller;
-  ap.hlc_every = s.hlc_every;
-  ap.llc_every = s.llc_every;
-  Autopilot autopilot(ap);
+  Autopilot autopilot(AutopilotParamsOf(s));
   AutopilotInput in;
   const StateVec x0 = InitialState(s);
   const Mat3 R0 = RotationFromEuler(Euler(x0));

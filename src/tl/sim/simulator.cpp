@@ -125,10 +125,7 @@ class Loop {
         measured_(!open_loop_ && s.sensing.mode == SensingMode::kMeasured),
         max_att_err_rad_(DegToRad(s.sim.max_att_err_deg)), x_(x0) {
     if (!open_loop_) {
-      AutopilotParams p;
-      p.controller = s.controller;
-      p.hlc_every = s.hlc_every;
-      p.llc_every = s.llc_every;
+      AutopilotParams p = AutopilotParamsOf(s);
       if (measured_) p.navigator = s.sensing.navigator;
       autopilot_.emplace(p);
       command_ = u_ = autopilot_->output().command;
