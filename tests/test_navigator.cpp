@@ -3,7 +3,9 @@
 // GNSS-based one, exact passthrough with ideal sensors, and parameter validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -115,6 +117,49 @@ TEST(Navigator, IdealSensorsPassTheHelicopterStateThrough) {
   // The relative filter still predicts between fixes with the deck filter's acceleration;
   // fused every tick with a 0.1 mm sigma it stays within a fraction of a millimetre.
   EXPECT_LT(e.pos_rms_m, 2e-4);
+}
+
+// E15 solves the deck's roll and pitch from both ends of the cable measured at the same
+// tick. With the helicopter end's angles 20 ms late and the deck end's 40 ms (the defaults,
+// rounded to ticks), noise-free, the rest exact: when the deck end's sample arrives, the
+// helicopter end's of the same tick has arrived too, and E15 takes it. Its roll and pitch
+// are then the deck's true ones at that tick to rounding. Paired with the helicopter-end
+// sample held at that tick (measured a tick earlier), they were off by 5.0e-3 rad.
+TEST(Navigator, DeckTiltPairsBothCableEndsOfTheSameTick) {
+  const tl::Scenario s = tl::LoadScenario(
+      "paper-measured", {"sensing.ideal=true", "sensing.cable_angles_heli.ideal=false",
+                         "sensing.cable_angles_heli.latency_s=0.02", "sensing.cable_angles_heli.sigma_deg=0",
+                         "sensing.cable_angles_heli.quantum_deg=0", "sensing.cable_angles_deck.ideal=false",
+                         "sensing.cable_angles_deck.latency_s=0.04", "sensing.cable_angles_deck.sigma_deg=0",
+                         "sensing.cable_angles_deck.quantum_deg=0"});
+  tl::SensorSuiteState sensors;
+  sensors.Seed(s.seed);
+  tl::Navigator nav(s.sensing.navigator);
+  tl::SensorFrame frame;
+  const double dt = s.sim.dt_s;
+  double worst = 0.0;
+  int solved = 0;
+  for (long long k = 0; k <= 250; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const Flight f = FlightAt(t);
+    const tl::DeckState deck = tl::DeckAt(s.ship, t);
+    const tl::Mat3 R = tl::RotationFromEuler(f.euler);
+    const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
+    tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
+    tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
+    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
+    ASSERT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame), tl::SensorStatus::kOk) << k;
+    (void)nav.Step(k, frame, f.a, 0.0);
+    const tl::NavigatorOutput& o = nav.output();
+    if (t < 1.0 || !o.deck_tilt_fresh) continue;
+    const tl::DeckState then = tl::DeckAt(s.ship, static_cast<double>(o.deck_tilt_meas_tick) * dt);
+    worst = std::max({worst, std::abs(o.deck_roll_meas_rad - then.euler_rad[0]),
+                      std::abs(o.deck_pitch_meas_rad - then.euler_rad[1])});
+    ++solved;
+  }
+  EXPECT_GT(solved, 100);
+  std::printf("worst E15 error: %.3g rad\n", worst);
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(Navigator, ParametersAreValidated) {

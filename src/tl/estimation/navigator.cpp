@@ -101,7 +101,17 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
   snap.alpha_rad = f.cable_angles_heli.value[0];
   snap.beta_rad = f.cable_angles_heli.value[1];
   snap.length_m = f.cable_length.value[0];
+  snap.measured_here = false;
   out_.cable = {snap.alpha_rad, snap.beta_rad, snap.length_m};
+  // A fresh helicopter-end sample goes to the tick it was measured at as well.
+  if (f.cable_angles_heli.fresh) {
+    if (const Snapshot* m = At(f.cable_angles_heli.measured_tick)) {
+      Snapshot& then = history_[static_cast<size_t>(m->tick % kHistory)];
+      then.measured_here = true;
+      then.alpha_here_rad = f.cable_angles_heli.value[0];
+      then.beta_here_rad = f.cable_angles_heli.value[1];
+    }
+  }
 
   // 3. E14: the anchor by loop closure, at the tick the cable angles were measured.
   out_.deck_pos_fresh = false;
@@ -134,8 +144,12 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
     if (s == nullptr) {
       ++counters_.missing_history;
     } else if (s->heli_valid && s->cable_valid) {
+      // Both ends measured at the same tick when the helicopter end's sample of that tick
+      // has arrived; else the one held then (the same when that end has no latency).
+      const double alpha = s->measured_here ? s->alpha_here_rad : s->alpha_rad;
+      const double beta = s->measured_here ? s->beta_here_rad : s->beta_rad;
       const DeckTiltResult r = DeckTiltFromTether(
-          s->R_NH, s->alpha_rad, s->beta_rad, f.cable_angles_deck.value[0],
+          s->R_NH, alpha, beta, f.cable_angles_deck.value[0],
           f.cable_angles_deck.value[1], f.ship_heading.value[0], roll_prev_rad_, pitch_prev_rad_,
           params_.degenerate_tol);
       if (r.status == DeckTiltStatus::kOk) {

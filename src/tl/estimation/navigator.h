@@ -100,7 +100,11 @@ class Navigator {
     Vec3 p_NH_N = Vec3::Zero();
     Mat3 R_NH = Mat3::Identity();
     bool cable_valid = false;
-    double alpha_rad = 0.0, beta_rad = 0.0, length_m = 0.0;
+    double alpha_rad = 0.0, beta_rad = 0.0, length_m = 0.0;  // the cable sample held at this tick
+    // The helicopter-end angles measured at this tick, once they arrive (later, by the
+    // sensor's latency): E15 pairs them with the deck end's of the same tick.
+    bool measured_here = false;
+    double alpha_here_rad = 0.0, beta_here_rad = 0.0;
   };
   static constexpr int kHistory = kHeliHistoryTicks;
   const Snapshot* At(long long tick) const;  // null when tick is not in the buffer
