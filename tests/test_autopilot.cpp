@@ -2,6 +2,8 @@
 // measurements only (no include of plant/, ship/, sim/ or config/, checked on its sources),
 // steps without allocating, flies the hover trim until its navigator is ready, holds its
 // commands between updates, and reports each failure as a status.
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +38,24 @@ tl::AutopilotParams ParamsOf(const tl::Scenario& s) {
 }
 
 using tl::testing::TruthInput;
+
+// The sensors' truth for a truth-mode input at state x: the helicopter, both ends of the
+// cable, the ship's heading.
+tl::SensorTruth SensorTruthOf(const tl::AutopilotInput& in, const tl::StateVec& x) {
+  tl::SensorTruth t;
+  t.p_NH_N = in.heli.p_NH_N;
+  t.v_NH_N = in.heli.v_NH_N;
+  t.euler_rad = in.heli.euler_rad;
+  t.w_NH_H = in.heli.w_NH_H;
+  t.cable_length_m = in.cable.length_m;
+  t.alpha_rad = in.cable.alpha_rad;
+  t.beta_rad = in.cable.beta_rad;
+  const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
+  const tl::Vec3 l_N = R * tl::UnitFromAngles(in.cable.alpha_rad, in.cable.beta_rad);
+  tl::DeckEndAngles(tl::RotationFromEuler(in.deck.euler_rad), l_N, &t.alpha_s_rad, &t.beta_s_rad);
+  t.psi_s_rad = in.deck.euler_rad[2];
+  return t;
+}
 
 TEST(Autopilot, IncludesNothingOfThePlantShipSimOrLoader) {
   // Every header reached from src/tl/autopilot/, followed through the project's includes.
@@ -74,20 +94,7 @@ TEST(Autopilot, StepsWithoutAllocating) {
     for (long long k = 0; k < 300; ++k) {
       tl::AutopilotInput in = TruthInput(s, x, k);
       if (ap.measured()) {
-        // The sensors' truth: the helicopter, both ends of the cable, the ship's heading.
-        tl::SensorTruth t;
-        t.p_NH_N = in.heli.p_NH_N;
-        t.v_NH_N = in.heli.v_NH_N;
-        t.euler_rad = in.heli.euler_rad;
-        t.w_NH_H = in.heli.w_NH_H;
-        t.cable_length_m = in.cable.length_m;
-        t.alpha_rad = in.cable.alpha_rad;
-        t.beta_rad = in.cable.beta_rad;
-        const tl::Mat3 R = tl::RotationFromEuler(tl::Euler(x));
-        const tl::Vec3 l_N = R * tl::UnitFromAngles(in.cable.alpha_rad, in.cable.beta_rad);
-        tl::DeckEndAngles(tl::RotationFromEuler(in.deck.euler_rad), l_N, &t.alpha_s_rad, &t.beta_s_rad);
-        t.psi_s_rad = in.deck.euler_rad[2];
-        (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, t, &frame);
+        (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, SensorTruthOf(in, x), &frame);
         in.frame = &frame;
       }
       tl::AutopilotStatus st = tl::AutopilotStatus::kOk;
@@ -99,6 +106,42 @@ TEST(Autopilot, StepsWithoutAllocating) {
     EXPECT_EQ(not_ok, 0) << name;
     EXPECT_TRUE(ap.output().engaged) << name;
   }
+}
+
+TEST(Autopilot, RobustCarriesLateGyroSamplesToTheTickTheyAreUsedAt) {
+  // The robust formulation on noise-free sensors with the gyros 40 ms (two ticks) late:
+  // the rates it flies on are compared with the truth of the same tick, against the late
+  // samples themselves, over 2-6 s (engaged, the estimator warmed up). The compensation
+  // adds the model's change of the rates over each tick since the sample (one RK4 step a
+  // tick, the cable along its measured direction), so what is left is the state
+  // estimate's own error in that model (chiefly the velocity estimate through Lv, Mu):
+  // measured 0.042 of the late samples' RMS error (1 exactly with the compensation off);
+  // asserted below 0.1.
+  const tl::Scenario s = tl::LoadScenario(
+      "paper-measured", {"controller.hlc=robust", "sensing.noise_scale=0", "sensing.body_rates.latency_s=0.04",
+                         "sensing.body_rates.quantum_degps=0", "sensing.ahrs_euler.quantum_deg=0"});
+  tl::Autopilot ap(ParamsOf(s));
+  ASSERT_TRUE(ap.measured());
+  tl::SensorSuiteState sensors;
+  sensors.Seed(s.seed);
+  tl::SensorFrame frame;
+  tl::StateVec x = tl::InitialState(s);
+  double late = 0, compensated = 0;
+  for (long long k = 0; k < 300; ++k) {
+    tl::AutopilotInput in = TruthInput(s, x, k);
+    (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, SensorTruthOf(in, x), &frame);
+    in.frame = &frame;
+    in.r_fb = x[12];
+    ASSERT_EQ(ap.Step(in), tl::AutopilotStatus::kOk) << k;
+    if (k >= 100) {
+      late += (frame.body_rates.value - in.heli.w_NH_H).squaredNorm();
+      compensated += (ap.output().heli.w_NH_H - in.heli.w_NH_H).squaredNorm();
+    }
+    (void)tl::Rk4Step(s.plant, s.ship, static_cast<double>(k) * s.sim.dt_s, s.sim.dt_s, ap.output().command, &x);
+  }
+  ASSERT_GT(late, 0.0);
+  std::printf("compensated rates: %.4f of the late samples' RMS error\n", std::sqrt(compensated / late));
+  EXPECT_LT(std::sqrt(compensated / late), 0.1);
 }
 
 TEST(Autopilot, FliesTheTrimUntilTheNavigatorIsReadyThenEngagesOnce) {

@@ -54,7 +54,11 @@ Autopilot::Autopilot(const AutopilotParams& params)
     if (params.latency_ticks < 0) throw std::invalid_argument("autopilot: latency_ticks must be >= 0");
     model_error_.emplace(params.controller.model, params.controller.hlc.robust, params.dt_s);
     current_ = {abc, 0.0, held_.tension_N};
-    sent_.assign(static_cast<size_t>(params.latency_ticks + 1), current_);
+    // On sensors with their ages compensated, the ring reaches back over the oldest sample
+    // too (the late gyros' interval is regressed under the command that acted then).
+    const bool ages = params.navigator && params.controller.hlc.robust.compensate_sensor_latency;
+    if (ages) ages_.resize(kAgeTicks);
+    sent_.assign(static_cast<size_t>(params.latency_ticks + 1 + (ages ? kAgeTicks : 0)), current_);
     in_flight_.assign(static_cast<size_t>(params.latency_ticks), current_);
   }
   // Measured mode flies it until the navigator is ready.
@@ -91,16 +95,31 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   }
 
   // The robust formulation: the interval just ended, under the command that acted over it
-  // (sent latency_ticks + 1 ticks ago), into the model-error estimator.
+  // (sent latency_ticks + 1 ticks ago), into the model-error estimator; on sensors, each
+  // late sample carried to this tick (CompensateSampleAges).
   const ModelCorrection* corr = nullptr;
-  SentCommand* slot = nullptr;
-  if (model_error_) {
-    slot = &sent_[static_cast<size_t>(in.tick % static_cast<long long>(sent_.size()))];
-    if (out_.engaged) {
-      const Vec3 l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
-      (void)model_error_->Update(out_.heli, l_H, slot->abc, slot->dped, slot->tension_N);
-      corr = &model_error_->correction();
-    }
+  const long long L = params_.latency_ticks;
+  const bool age_compensated = !ages_.empty() && out_.engaged;
+  if (model_error_ && out_.engaged && !age_compensated) {
+    const Vec3 l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
+    const SentCommand& u = SentAt(in.tick - 1 - L);
+    (void)model_error_->Update(out_.heli, l_H, u.abc, u.dped, u.tension_N);
+    corr = &model_error_->correction();
+  } else if (age_compensated) {
+    // The rotation's interval ended when the gyros were measured: their rates and the
+    // attitude as they arrived, the cable as the autopilot flew it then, the command that
+    // acted then. The translation's interval ends now, as the controller flies it.
+    const long long age_w = SampleAge(in.tick, in.frame->body_rates.measured_tick, in.frame->body_rates.valid);
+    rotation_sample_.est = out_.heli;
+    rotation_sample_.command = SentAt(in.tick - 1 - L - age_w);
+    CompensateSampleAges(in.tick, *in.frame);
+    translation_sample_.est = out_.heli;
+    translation_sample_.l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
+    translation_sample_.command = SentAt(in.tick - 1 - L);
+    const AgeRecord& then = ages_[static_cast<size_t>((in.tick - age_w) % kAgeTicks)];
+    rotation_sample_.l_H = age_w > 0 && then.tick == in.tick - age_w ? then.l_flown_H : translation_sample_.l_H;
+    (void)model_error_->Update(translation_sample_, rotation_sample_);
+    corr = &model_error_->correction();
   }
 
   // What the HLC and LLC fly on: the estimates, or (the robust formulation compensating its
@@ -117,10 +136,7 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
     }
     prev_deck_ = out_.deck;
     have_prev_deck_ = true;
-    const long long n = static_cast<long long>(sent_.size());
-    for (size_t i = 0; i < in_flight_.size(); ++i) {
-      in_flight_[i] = sent_[static_cast<size_t>((in.tick + 1 + static_cast<long long>(i)) % n)];
-    }
+    for (size_t i = 0; i < in_flight_.size(); ++i) in_flight_[i] = SentAt(in.tick - L + static_cast<long long>(i));
     const FlightState now = flown_;
     (void)PredictAhead(params_.controller.model, corr, now, in_flight_.data(), static_cast<int>(in_flight_.size()),
                        params_.dt_s, &flown_);
@@ -152,8 +168,88 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
     }
   }
   out_.p_d_N = DeckFollowingReference(held_.x_d_m, held_.y_d_m, out_.deck, params_.controller.h_d_m).p_N;
-  if (slot != nullptr) *slot = current_;  // what this tick sent, for latency_ticks + 1 ticks on
+  if (model_error_) SentSlot(in.tick) = current_;  // what this tick sent, for the ring's length on
+  if (age_compensated) RecordSampleAges(in.tick);
   return AutopilotStatus::kOk;
+}
+
+SentCommand& Autopilot::SentSlot(long long tick) {
+  const long long n = static_cast<long long>(sent_.size());
+  return sent_[static_cast<size_t>(((tick % n) + n) % n)];
+}
+
+long long Autopilot::SampleAge(long long tick, long long measured_tick, bool valid) {
+  const long long a = tick - measured_tick;
+  return valid && measured_tick >= 0 && a > 0 && a < kAgeTicks ? a : 0;
+}
+
+void Autopilot::CompensateSampleAges(long long tick, const SensorFrame& f) {
+  const double dt = params_.dt_s;
+  // A sample's age in ticks (0 when it has none or it is older than the records).
+  const auto age = [&](long long measured_tick, bool valid) { return SampleAge(tick, measured_tick, valid); };
+  const auto record = [&](long long j) -> const AgeRecord* {
+    const AgeRecord& r = ages_[static_cast<size_t>(j % kAgeTicks)];
+    return r.tick == j ? &r : nullptr;
+  };
+  const long long age_w = age(f.body_rates.measured_tick, f.body_rates.valid);
+  // The filter's attitude integrates the gyros, so it is as old as they are; passed through
+  // (exact sensors), it is the AHRS sample's own age.
+  const long long age_e = params_.navigator->heli_passthrough
+                              ? age(f.ahrs_euler.measured_tick, f.ahrs_euler.valid)
+                              : age_w;
+  const long long age_c = age(f.cable_angles_heli.measured_tick, f.cable_angles_heli.valid);
+
+  // Rates and attitude: the model's angular acceleration and the Euler rates over each tick
+  // since they were measured (a tick without a record adds nothing).
+  HelicopterEstimate& h = out_.heli;
+  for (long long j = tick - age_w; j < tick; ++j) {
+    if (const AgeRecord* r = record(j)) h.w_NH_H += dt * r->w_dot_H;
+  }
+  for (long long j = tick - age_e; j < tick; ++j) {
+    if (const AgeRecord* r = record(j)) h.euler_rad += dt * r->euler_rate;
+  }
+
+  // Cable angles: the sample moved by its geometric direction's change since it was measured.
+  if (age_c > 0) {
+    if (const AgeRecord* r = record(tick - age_c)) {
+      StateVec x;
+      x << h.p_NH_N, h.euler_rad, Vec3::Zero(), h.w_NH_H, h.r_fb;
+      const Vec3 l_now = GeometricCable(params_.controller.model, x, out_.deck.p_NS_N);
+      const Vec3 l = (UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad) + l_now - r->l_geo_H).normalized();
+      if (l.allFinite()) AnglesFromUnit(l, &out_.cable.alpha_rad, &out_.cable.beta_rad);
+    }
+  }
+}
+
+void Autopilot::RecordSampleAges(long long tick) {
+  // This tick's compensated estimate through the nominal model, under the command that
+  // acts over [tick, tick + 1): the one sent latency_ticks before. (Not the corrected
+  // model: the estimator identifies its correction from these same compensated rates, and
+  // feeding it back biased them, by 0.004 rad/s in the test of the compensation.)
+  const HelicopterEstimate& h = out_.heli;
+  const SentCommand& u = SentAt(tick - params_.latency_ticks);
+  const Mat3 R = RotationFromEuler(h.euler_rad);
+  StateVec x;
+  x << h.p_NH_N, h.euler_rad, R.transpose() * h.v_NH_N, h.w_NH_H, h.r_fb;
+  AgeRecord& r = ages_[static_cast<size_t>(tick % kAgeTicks)];
+  // The cable pulls along its measured direction (the anchor estimate's centimetres would
+  // turn the cable's moment by as many hundredths of a radian).
+  const HelicopterParams& m = params_.controller.model;
+  const Vec3 p_anchor_N = h.p_NH_N + R * (m.r_HC_H + UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad));
+  // One RK4 step of the tick: the cable's moment turns with the body within it (its
+  // rotational stiffness F r / I is ~800 s^-2 at 300 N), so the derivative at the tick's
+  // start alone would be off by as much as the tick's change.
+  const double dt = params_.dt_s;
+  const StateVec k1 = CorrectedModelDerivative(m, nullptr, x, u, p_anchor_N);
+  const StateVec k2 = CorrectedModelDerivative(m, nullptr, x + 0.5 * dt * k1, u, p_anchor_N);
+  const StateVec k3 = CorrectedModelDerivative(m, nullptr, x + 0.5 * dt * k2, u, p_anchor_N);
+  const StateVec k4 = CorrectedModelDerivative(m, nullptr, x + dt * k3, u, p_anchor_N);
+  const StateVec xdot = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;  // the tick's mean derivative
+  r.tick = xdot.allFinite() ? tick : -1;
+  r.w_dot_H = xdot.segment<3>(9);
+  r.euler_rate = xdot.segment<3>(3);
+  r.l_geo_H = GeometricCable(params_.controller.model, x, out_.deck.p_NS_N);
+  r.l_flown_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
 }
 
 }  // namespace tl

@@ -114,10 +114,31 @@ class Autopilot {
   LowLevelController llc_;     // constructed first: its checks come first, as in the loader
   HigherLevelController hlc_;
   std::optional<Navigator> nav_;
-  // The robust formulation: its estimator and the commands it sent, by tick modulo
-  // latency_ticks + 1 ([a, b, dcol], dped, tension; the hover trim's until replaced), the
-  // ones in flight in the order they act (scratch for the prediction).
+  // The robust formulation: its estimator and the commands it sent, by tick modulo the
+  // ring's length (latency_ticks + 1, and kAgeTicks more with sensor ages compensated;
+  // [a, b, dcol], dped, tension; the hover trim's until replaced), the ones in flight in the
+  // order they act (scratch for the prediction).
   std::optional<ModelErrorEstimator> model_error_;
+  // Sensor-age compensation (measured mode): per tick (modulo kAgeTicks), what the
+  // compensated estimate's model said over that tick -- the body angular acceleration under
+  // the command that acted then, the Euler rates -- and the cable's geometric direction.
+  struct AgeRecord {
+    long long tick = -1;
+    Vec3 w_dot_H = Vec3::Zero(), euler_rate = Vec3::Zero(), l_geo_H = Vec3::UnitZ();
+    Vec3 l_flown_H = Vec3::UnitZ();  // the cable direction it flew on
+  };
+  ModelErrorSample translation_sample_, rotation_sample_;  // the estimator's, this tick
+  static constexpr int kAgeTicks = kHeliHistoryTicks;
+  std::vector<AgeRecord> ages_;
+  // Carries the gyro rates, the attitude and the cable angles of out_ from the ticks they
+  // were measured at to `tick`; Record stores this tick's AgeRecord.
+  void CompensateSampleAges(long long tick, const SensorFrame& f);
+  // The ring's slot of the command sent at `tick` (ticks before the first hold the trim).
+  SentCommand& SentSlot(long long tick);
+  const SentCommand& SentAt(long long tick) { return SentSlot(tick); }
+  // Ticks since a sample was measured (0 with none, or older than kAgeTicks).
+  static long long SampleAge(long long tick, long long measured_tick, bool valid);
+  void RecordSampleAges(long long tick);
   std::vector<SentCommand> sent_, in_flight_;
   SentCommand current_;  // the command now held (the LLC's last, or the trim)
   FlightState flown_;

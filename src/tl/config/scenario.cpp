@@ -705,10 +705,13 @@ void ReadController(YamlSection sec, Scenario* s) {
   rob.Boolean("compensate_latency", &r.compensate_latency,
               "robust: fly on the state predicted controller.latency_s ahead, through the corrected model "
               "under the commands in flight");
+  rob.Boolean("compensate_sensor_latency", &r.compensate_sensor_latency,
+              "robust, measured sensors: carry the gyro rates, the attitude and the helicopter-end cable angles "
+              "from the tick each was measured at to now, through the model");
   if (c.hlc.formulation != HlcFormulation::kRobust) {
     for (const char* k : {"memory_s", "max_gain_error", "max_force_offset_mps2", "max_moment_offset_radps2",
                           "prior_gain_sigma", "prior_offset_sigma", "noise_sigma", "warmup_s",
-                          "compensate_latency"}) {
+                          "compensate_latency", "compensate_sensor_latency"}) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
     }
   }

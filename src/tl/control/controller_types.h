@@ -67,6 +67,13 @@ struct ModelCorrection {
   Vec3 moment_cable = Vec3::Zero();
 };
 
+// One command as the autopilot sent it: the commanded flapping and collective [a, b, dcol],
+// the pedal, the tension (N).
+struct SentCommand {
+  Vec3 abc = Vec3::Zero();
+  double dped = 0.0, tension_N = 0.0;
+};
+
 // The robust formulation's model-error estimator (controller.robust): recursive least squares
 // with exponential forgetting over the residual of each body axis's translational and
 // rotational acceleration, regressed on [1, rotor part, cable part] (and the tail rotor's).
@@ -82,6 +89,12 @@ struct RobustParams {
   // Latency compensation: the HLC and LLC fly on the state predicted to the tick their
   // command acts (tl/control/predictor.h), latency_ticks ahead.
   bool compensate_latency = true;
+  // Sensor-age compensation (measured mode): the gyro rates, the attitude integrated from
+  // them and the helicopter-end cable angles, each measured some ticks before it arrives
+  // (its Sample::measured_tick), are carried to the tick they are used at through the
+  // nominal model (its change of the rates and the attitude over each tick since, one RK4
+  // step a tick) and the change of the cable's geometric direction (docs/robust.md).
+  bool compensate_sensor_latency = true;
 };
 
 // x/y hold: an outer loop that trades a bounded attitude offset from the deck for

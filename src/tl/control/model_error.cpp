@@ -97,38 +97,51 @@ void ModelErrorEstimator::UpdateAxis(Axis<N>* a, const typename Axis<N>::Vec& ph
 
 ModelErrorStatus ModelErrorEstimator::Update(const HelicopterEstimate& est, const Vec3& l_H, const Vec3& abc,
                                              double dped, double tension_N) {
-  const bool finite = est.p_NH_N.allFinite() && est.v_NH_N.allFinite() && est.euler_rad.allFinite() &&
-                      est.w_NH_H.allFinite() && std::isfinite(est.r_fb) && l_H.allFinite() && abc.allFinite() &&
-                      std::isfinite(dped) && std::isfinite(tension_N);
-  if (!finite) return ModelErrorStatus::kNonFinite;
+  const ModelErrorSample sample{est, l_H, {abc, dped, tension_N}};
+  return Update(sample, sample);
+}
+
+ModelErrorStatus ModelErrorEstimator::Update(const ModelErrorSample& f, const ModelErrorSample& r) {
+  const auto finite = [](const ModelErrorSample& s) {
+    const HelicopterEstimate& e = s.est;
+    return e.p_NH_N.allFinite() && e.v_NH_N.allFinite() && e.euler_rad.allFinite() && e.w_NH_H.allFinite() &&
+           std::isfinite(e.r_fb) && s.l_H.allFinite() && s.command.abc.allFinite() && std::isfinite(s.command.dped) &&
+           std::isfinite(s.command.tension_N);
+  };
+  const bool one = &f == &r;  // one sample for both: the model once per end
+  if (!finite(f) || (!one && !finite(r))) return ModelErrorStatus::kNonFinite;
   if (!have_prev_) {
-    prev_est_ = est;
-    prev_l_H_ = l_H;
+    prev_translation_ = f;
+    prev_rotation_ = r;
     have_prev_ = true;
     return ModelErrorStatus::kFirst;
   }
 
-  // The model at both ends of the interval under the command that acted over it.
-  const Terms t0 = TermsAt(prev_est_, prev_l_H_, abc, dped, tension_N);
-  const Terms t1 = TermsAt(est, l_H, abc, dped, tension_N);
-  // Measured accelerations over the interval: translation in the mid-interval body axes.
-  Vec3 e_mid = 0.5 * (prev_est_.euler_rad + est.euler_rad);
-  e_mid[2] = prev_est_.euler_rad[2] + 0.5 * WrapAngle(est.euler_rad[2] - prev_est_.euler_rad[2]);
-  const Vec3 acc_H = RotationFromEuler(e_mid).transpose() * (est.v_NH_N - prev_est_.v_NH_N) / dt_s_;
-  const Vec3 wdot_H = (est.w_NH_H - prev_est_.w_NH_H) / dt_s_;
-  const Vec3 y_force = acc_H - 0.5 * (t0.force_model + t1.force_model);
-  const Vec3 y_moment = wdot_H - 0.5 * (t0.moment_model + t1.moment_model);
+  // The model at both ends of each interval under the command that acted over it.
+  const auto terms = [&](const ModelErrorSample& end, const SentCommand& u) {
+    return TermsAt(end.est, end.l_H, u.abc, u.dped, u.tension_N);
+  };
+  const Terms f0 = terms(prev_translation_, f.command), f1 = terms(f, f.command);
+  const Terms r0 = one ? f0 : terms(prev_rotation_, r.command), r1 = one ? f1 : terms(r, r.command);
+  // Measured accelerations over the intervals: translation in the mid-interval body axes.
+  const HelicopterEstimate& pf = prev_translation_.est;
+  Vec3 e_mid = 0.5 * (pf.euler_rad + f.est.euler_rad);
+  e_mid[2] = pf.euler_rad[2] + 0.5 * WrapAngle(f.est.euler_rad[2] - pf.euler_rad[2]);
+  const Vec3 acc_H = RotationFromEuler(e_mid).transpose() * (f.est.v_NH_N - pf.v_NH_N) / dt_s_;
+  const Vec3 wdot_H = (r.est.w_NH_H - prev_rotation_.est.w_NH_H) / dt_s_;
+  const Vec3 y_force = acc_H - 0.5 * (f0.force_model + f1.force_model);
+  const Vec3 y_moment = wdot_H - 0.5 * (r0.moment_model + r1.moment_model);
   if (!y_force.allFinite() || !y_moment.allFinite()) return ModelErrorStatus::kNonFinite;
-  prev_est_ = est;
-  prev_l_H_ = l_H;
+  prev_translation_ = f;
+  prev_rotation_ = r;
 
   // Each axis's regression on [1, rotor part, cable part].
   for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d phi_f(1.0, 0.5 * (t0.force_rotor[i] + t1.force_rotor[i]),
-                                0.5 * (t0.force_cable[i] + t1.force_cable[i]));
-    const Eigen::Vector4d phi_m(1.0, 0.5 * (t0.moment_rotor[i] + t1.moment_rotor[i]),
-                                0.5 * (t0.moment_tail[i] + t1.moment_tail[i]),
-                                0.5 * (t0.moment_cable[i] + t1.moment_cable[i]));
+    const Eigen::Vector3d phi_f(1.0, 0.5 * (f0.force_rotor[i] + f1.force_rotor[i]),
+                                0.5 * (f0.force_cable[i] + f1.force_cable[i]));
+    const Eigen::Vector4d phi_m(1.0, 0.5 * (r0.moment_rotor[i] + r1.moment_rotor[i]),
+                                0.5 * (r0.moment_tail[i] + r1.moment_tail[i]),
+                                0.5 * (r0.moment_cable[i] + r1.moment_cable[i]));
     UpdateAxis<3>(&force_[i], phi_f, y_force[i], sigma_force_, bound_force_);
     UpdateAxis<4>(&moment_[i], phi_m, y_moment[i], sigma_moment_, bound_moment_);
     estimate_.force_offset_mps2[i] = force_[i].theta[0] * sigma_force_[0];

@@ -26,6 +26,14 @@
 
 namespace tl {
 
+// One interval's end as the estimator takes it: the helicopter's estimate and the unit cable
+// direction (helicopter -> deck, H axes) at its end, and the command that acted over it.
+struct ModelErrorSample {
+  HelicopterEstimate est;
+  Vec3 l_H = Vec3::UnitZ();
+  SentCommand command;
+};
+
 enum class [[nodiscard]] ModelErrorStatus {
   kOk,          // a sample was taken in
   kFirst,       // the first sample since Reset: kept, nothing estimated yet
@@ -47,6 +55,11 @@ class ModelErrorEstimator {
   // over the tick before.
   ModelErrorStatus Update(const HelicopterEstimate& est, const Vec3& l_H, const Vec3& abc,
                           double dped, double tension_N);
+  // The same with the translation and the rotation each regressed over its own interval:
+  // on sensors whose gyros are late, the rates (and the attitude integrated from them) end
+  // an older interval than the velocities do, with the cable direction and the command of
+  // that interval. Passing one sample as both is the call above, to the bit.
+  ModelErrorStatus Update(const ModelErrorSample& translation, const ModelErrorSample& rotation);
 
   // The correction: zero until warmup_s of samples have been taken in.
   const ModelCorrection& correction() const { return applied_; }
@@ -82,8 +95,7 @@ class ModelErrorEstimator {
   Eigen::Vector4d sigma_moment_, bound_moment_;  // ... of [offset, main rotor, tail rotor, cable]
   std::array<Axis<3>, 3> force_;
   std::array<Axis<4>, 3> moment_;
-  HelicopterEstimate prev_est_;
-  Vec3 prev_l_H_ = Vec3::UnitZ();
+  ModelErrorSample prev_translation_, prev_rotation_;  // the previous interval's ends
   bool have_prev_ = false;
   long long samples_ = 0;
   ModelCorrection estimate_, applied_;

@@ -25,16 +25,16 @@ DeckState DeckAhead(const FlightState& s, double tau) {
   return out;
 }
 
-// The unit cable direction helicopter -> anchor in H for the state x over the anchor.
-Vec3 GeometricCable(const HelicopterParams& m, const State& x, const Vec3& p_NS_N) {
+}  // namespace
+
+Vec3 GeometricCable(const HelicopterParams& m, const StateVec& x, const Vec3& p_NS_N) {
   const Mat3 R = RotationFromEuler(Vec3(x.segment<3>(3)));
   const Vec3 d_N = p_NS_N - (Vec3(x.segment<3>(0)) + R * m.r_HC_H);
   return R.transpose() * d_N.normalized();
 }
 
-// The model's derivative (the plant's equations through BodyWrench, plus the correction).
-State Derivative(const HelicopterParams& m, const ModelCorrection* corr, const State& x, const SentCommand& u,
-                 const Vec3& p_NS_N) {
+StateVec CorrectedModelDerivative(const HelicopterParams& m, const ModelCorrection* corr, const StateVec& x,
+                                  const SentCommand& u, const Vec3& p_NS_N) {
   const Vec3 e = x.segment<3>(3), v_H = x.segment<3>(6), w_H = x.segment<3>(9);
   const double r_fb = x[12];
   const EulerTrig trig(e);
@@ -57,7 +57,6 @@ State Derivative(const HelicopterParams& m, const ModelCorrection* corr, const S
   return RigidBodyStateDerivative(m, trig, R, v_H, w_H, r_fb, wr);
 }
 
-}  // namespace
 
 bool PredictAhead(const HelicopterParams& m, const ModelCorrection* corr, const FlightState& now,
                   const SentCommand* commands, int count, double dt, FlightState* ahead) {
@@ -78,10 +77,10 @@ bool PredictAhead(const HelicopterParams& m, const ModelCorrection* corr, const 
     const Vec3 ah = DeckAhead(now, t0 + 0.5 * dt).p_NS_N;
     const Vec3 a1 = DeckAhead(now, t0 + dt).p_NS_N;
     const SentCommand& u = commands[k];
-    const State k1 = Derivative(m, corr, x, u, a0);
-    const State k2 = Derivative(m, corr, x + 0.5 * dt * k1, u, ah);
-    const State k3 = Derivative(m, corr, x + 0.5 * dt * k2, u, ah);
-    const State k4 = Derivative(m, corr, x + dt * k3, u, a1);
+    const State k1 = CorrectedModelDerivative(m, corr, x, u, a0);
+    const State k2 = CorrectedModelDerivative(m, corr, x + 0.5 * dt * k1, u, ah);
+    const State k3 = CorrectedModelDerivative(m, corr, x + 0.5 * dt * k2, u, ah);
+    const State k4 = CorrectedModelDerivative(m, corr, x + dt * k3, u, a1);
     x += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     if (!x.allFinite() || std::abs(std::cos(x[4])) < 1e-6) {
       *ahead = now;

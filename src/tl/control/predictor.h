@@ -16,13 +16,6 @@
 
 namespace tl {
 
-// One command as sent: the commanded flapping and collective [a, b, dcol], the pedal, the
-// tension (N).
-struct SentCommand {
-  Vec3 abc = Vec3::Zero();
-  double dped = 0.0, tension_N = 0.0;
-};
-
 // What the autopilot flies on: the helicopter, the deck and the cable at one time, and the
 // deck's jerk (its acceleration's rate: the anchor's in m/s^3, the attitude's in rad/s^3),
 // with which the deck is extrapolated.
@@ -33,6 +26,16 @@ struct FlightState {
   Vec3 deck_jerk_N = Vec3::Zero();
   Vec3 deck_euler_jerk = Vec3::Zero();
 };
+
+// The derivative of the model's state x (the plant's layout: p_NH_N, euler, v_NH_H, w_NH_H,
+// r_fb) under the command u held, the cable pulling toward the anchor p_NS_N: the plant's
+// equations through BodyWrench, plus the correction (corr may be null).
+StateVec CorrectedModelDerivative(const HelicopterParams& model, const ModelCorrection* corr, const StateVec& x,
+                                  const SentCommand& u, const Vec3& p_NS_N);
+
+// The unit cable direction from the helicopter's attachment toward the anchor p_NS_N, in H,
+// for the state x (the plant's layout).
+Vec3 GeometricCable(const HelicopterParams& model, const StateVec& x, const Vec3& p_NS_N);
 
 // The state `count` ticks of dt_s after `now`, under commands[0 .. count-1] in order (one a
 // tick); corr may be null (the nominal model). Writes *ahead and returns true; false (and
