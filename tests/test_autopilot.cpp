@@ -2,6 +2,7 @@
 // measurements only (no include of plant/, ship/, sim/ or config/, checked on its sources),
 // steps without allocating, flies the hover trim until its navigator is ready, holds its
 // commands between updates, and reports each failure as a status.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -142,6 +143,55 @@ TEST(Autopilot, RobustCarriesLateGyroSamplesToTheTickTheyAreUsedAt) {
   ASSERT_GT(late, 0.0);
   std::printf("compensated rates: %.4f of the late samples' RMS error\n", std::sqrt(compensated / late));
   EXPECT_LT(std::sqrt(compensated / late), 0.1);
+}
+
+// The worst z acceleration of the robust formulation's model correction over 5-20 s of
+// paper-measured at this loop latency (its offset plus its rotor gain times the rotor's part
+// at the command flown): the loop by hand, the autopilot on the sensors, its command
+// through a delay line of controller.latency_s, one RK4 step a tick.
+double WorstZCorrection(const std::string& latency_s) {
+  const tl::Scenario s = tl::LoadScenario("paper-measured", {"controller.hlc=robust", "controller.latency_s=" + latency_s});
+  tl::AutopilotParams p = ParamsOf(s);
+  p.latency_ticks = s.latency_ticks;
+  p.dt_s = s.sim.dt_s;
+  tl::Autopilot ap(p);
+  tl::SensorSuiteState sensors;
+  sensors.Seed(s.seed);
+  tl::SensorFrame frame;
+  tl::StateVec x = tl::InitialState(s);
+  std::deque<tl::Inputs> line(static_cast<size_t>(s.latency_ticks), ap.trim());
+  double worst = 0.0;
+  for (long long k = 0; k < 1000; ++k) {
+    tl::AutopilotInput in = TruthInput(s, x, k);
+    (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, SensorTruthOf(in, x), &frame);
+    in.frame = &frame;
+    in.r_fb = x[12];
+    EXPECT_EQ(ap.Step(in), tl::AutopilotStatus::kOk) << k;
+    if (k >= 250) {
+      const tl::ModelCorrection& c = ap.model_error()->estimate();
+      const tl::Inputs& u = ap.output().command;
+      const tl::Vec3 rotor = tl::ForceInputMatrix(s.controller.model) * tl::Vec3(u.a, u.b, u.dcol);
+      worst = std::max(worst, std::abs(c.force_offset_mps2[2] + c.force_rotor[2] * rotor[2]));
+    }
+    line.push_back(ap.output().command);
+    const tl::Inputs u = line.front();
+    line.pop_front();
+    EXPECT_EQ(tl::Rk4Step(s.plant, s.ship, static_cast<double>(k) * s.sim.dt_s, s.sim.dt_s, u, &x), tl::PlantStatus::kOk);
+  }
+  return worst;
+}
+
+TEST(Autopilot, FeedsItsNavigatorTheAccelerationThatActedOverTheTick) {
+  // With controller.latency_s = 40 ms the command made at tick k acts from k + 2. The
+  // navigator's filters integrate the commanded acceleration of the interval that ends
+  // now, so they must be fed the one made two ticks before; the robust formulation's
+  // estimator, which pairs the velocity estimate's increments with the command that acted
+  // over them, then finds the model (the plant here) as right as without latency.
+  // Measured: 0.263 m/s^2 without latency, 0.509 with 40 ms (1.9x); fed the command just
+  // made, 4.63 (17.6x). Asserted within 4x.
+  const double without = WorstZCorrection("0"), with = WorstZCorrection("0.04");
+  std::printf("worst z correction: %.3g m/s^2 without latency, %.3g with 40 ms\n", without, with);
+  EXPECT_LT(with, 4.0 * without);
 }
 
 TEST(Autopilot, FliesTheTrimUntilTheNavigatorIsReadyThenEngagesOnce) {

@@ -64,6 +64,8 @@ Autopilot::Autopilot(const AutopilotParams& params)
   // Measured mode flies it until the navigator is ready.
   if (params.navigator) {
     nav_.emplace(*params.navigator);
+    if (params.latency_ticks < 0) throw std::invalid_argument("autopilot: latency_ticks must be >= 0");
+    a_cmd_sent_.assign(static_cast<size_t>(params.latency_ticks + 1), Vec3::Zero());
     trim_ok_ = trim_finite;
     out_.command = trim_;
   }
@@ -76,7 +78,9 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   // What it flies on: the navigator's estimates from the samples, or the ones given. It
   // engages on its first estimates (measured: once the navigator is ready).
   if (nav_) {
-    const bool ready = nav_->Step(in.tick, *in.frame, out_.a_cmd_N, in.r_fb);
+    // The acceleration commanded for the interval that ends now: made latency_ticks before.
+    Vec3& a_acted = a_cmd_sent_[static_cast<size_t>(in.tick % static_cast<long long>(a_cmd_sent_.size()))];
+    const bool ready = nav_->Step(in.tick, *in.frame, a_acted, in.r_fb);
     if (nav_->counters().tick_not_increasing != 0) return AutopilotStatus::kNavigatorTickNotIncreasing;
     const NavigatorOutput& o = nav_->output();
     out_.heli = o.heli;
@@ -167,6 +171,7 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
       out_.llc_updated = true;
     }
   }
+  if (nav_) a_cmd_sent_[static_cast<size_t>(in.tick % static_cast<long long>(a_cmd_sent_.size()))] = out_.a_cmd_N;
   out_.p_d_N = DeckFollowingReference(held_.x_d_m, held_.y_d_m, out_.deck, params_.controller.h_d_m).p_N;
   if (model_error_) SentSlot(in.tick) = current_;  // what this tick sent, for the ring's length on
   if (age_compensated) RecordSampleAges(in.tick);

@@ -144,6 +144,9 @@ class Autopilot {
   FlightState flown_;
   DeckState prev_deck_;     // the deck it flew on at the tick before (its jerk by difference)
   bool have_prev_deck_ = false;
+  // Measured mode: the LLC's commanded acceleration by tick modulo latency_ticks + 1, so the
+  // navigator's filters are fed the one that acted over the interval just ended.
+  std::vector<Vec3> a_cmd_sent_;
   HlcOutput held_;
   Inputs trim_;
   bool trim_ok_ = true;
