@@ -9,6 +9,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tl/config/scenario.h"
 #include "tl/estimation/navigator.h"
@@ -119,47 +121,71 @@ TEST(Navigator, IdealSensorsPassTheHelicopterStateThrough) {
   EXPECT_LT(e.pos_rms_m, 2e-4);
 }
 
-// E15 solves the deck's roll and pitch from both ends of the cable measured at the same
-// tick. With the helicopter end's angles 20 ms late and the deck end's 40 ms (the defaults,
-// rounded to ticks), noise-free, the rest exact: when the deck end's sample arrives, the
-// helicopter end's of the same tick has arrived too, and E15 takes it. Its roll and pitch
-// are then the deck's true ones at that tick to rounding. Paired with the helicopter-end
-// sample held at that tick (measured a tick earlier), they were off by 5.0e-3 rad.
-TEST(Navigator, DeckTiltPairsBothCableEndsOfTheSameTick) {
-  const tl::Scenario s = tl::LoadScenario(
-      "paper-measured", {"sensing.ideal=true", "sensing.cable_angles_heli.ideal=false",
-                         "sensing.cable_angles_heli.latency_s=0.02", "sensing.cable_angles_heli.sigma_deg=0",
-                         "sensing.cable_angles_heli.quantum_deg=0", "sensing.cable_angles_deck.ideal=false",
-                         "sensing.cable_angles_deck.latency_s=0.04", "sensing.cable_angles_deck.sigma_deg=0",
-                         "sensing.cable_angles_deck.quantum_deg=0"});
-  tl::SensorSuiteState sensors;
-  sensors.Seed(s.seed);
-  tl::Navigator nav(s.sensing.navigator);
-  tl::SensorFrame frame;
-  const double dt = s.sim.dt_s;
-  double worst = 0.0;
-  int solved = 0;
-  for (long long k = 0; k <= 250; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const Flight f = FlightAt(t);
-    const tl::DeckState deck = tl::DeckAt(s.ship, t);
-    const tl::Mat3 R = tl::RotationFromEuler(f.euler);
-    const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
-    tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
-    tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
-    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
-    ASSERT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame), tl::SensorStatus::kOk) << k;
-    (void)nav.Step(k, frame, f.a, 0.0);
-    const tl::NavigatorOutput& o = nav.output();
-    if (t < 1.0 || !o.deck_tilt_fresh) continue;
-    const tl::DeckState then = tl::DeckAt(s.ship, static_cast<double>(o.deck_tilt_meas_tick) * dt);
-    worst = std::max({worst, std::abs(o.deck_roll_meas_rad - then.euler_rad[0]),
-                      std::abs(o.deck_pitch_meas_rad - then.euler_rad[1])});
-    ++solved;
+// E14 and E15 take the cable's samples measured at one tick. Exact sensors but for the
+// cable's three (noise-free, unquantised, at their own latencies): when a sample arrives
+// before its partner of the same tick, the solve waits for it. The anchor (E14) and the
+// deck's roll and pitch (E15) are then the true ones at that tick to rounding. Paired with
+// the partner held at that tick instead (as before), E15 was off by 5.0e-3, 1.5e-2 and
+// 9.9e-3 rad in the first three cases, and E14 by 0.21, 0.62, 0.41 and 0.41 mm.
+TEST(Navigator, CableSolvesPairTheSamplesOfOneTick) {
+  struct Case {
+    const char* heli_s;
+    const char* deck_s;
+    const char* length_s;
+  };
+  for (const Case c : {Case{"0.02", "0.04", "0"}, Case{"0.06", "0.02", "0"}, Case{"0.04", "0.04", "0"},
+                       Case{"0", "0.04", "0.04"}}) {
+    const std::string where = std::string("heli ") + c.heli_s + " s, deck " + c.deck_s + " s, length " + c.length_s + " s";
+    std::vector<std::string> set = {"sensing.ideal=true"};
+    for (const auto& [key, latency] : {std::pair{"cable_angles_heli", c.heli_s}, std::pair{"cable_angles_deck", c.deck_s}}) {
+      for (const std::string kv : {std::string(".ideal=false"), std::string(".sigma_deg=0"), std::string(".quantum_deg=0"),
+                                   std::string(".latency_s=") + latency}) {
+        set.push_back(std::string("sensing.") + key + kv);
+      }
+    }
+    for (const std::string kv : {std::string(".ideal=false"), std::string(".sigma_m=0"), std::string(".quantum_m=0"),
+                                 std::string(".latency_s=") + c.length_s}) {
+      set.push_back("sensing.cable_length" + kv);
+    }
+    const tl::Scenario s = tl::LoadScenario("paper-measured", set);
+    tl::SensorSuiteState sensors;
+    sensors.Seed(s.seed);
+    tl::Navigator nav(s.sensing.navigator);
+    tl::SensorFrame frame;
+    const double dt = s.sim.dt_s;
+    double worst_tilt = 0.0, worst_pos = 0.0;
+    int tilts = 0, positions = 0;
+    for (long long k = 0; k <= 250; ++k) {
+      const double t = static_cast<double>(k) * dt;
+      const Flight f = FlightAt(t);
+      const tl::DeckState deck = tl::DeckAt(s.ship, t);
+      const tl::Mat3 R = tl::RotationFromEuler(f.euler);
+      const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
+      tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
+      tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
+      tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
+      ASSERT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame), tl::SensorStatus::kOk) << k;
+      (void)nav.Step(k, frame, f.a, 0.0);
+      const tl::NavigatorOutput& o = nav.output();
+      if (t < 1.0) continue;
+      if (o.deck_tilt_fresh) {
+        const tl::DeckState then = tl::DeckAt(s.ship, static_cast<double>(o.deck_tilt_meas_tick) * dt);
+        worst_tilt = std::max({worst_tilt, std::abs(o.deck_roll_meas_rad - then.euler_rad[0]),
+                               std::abs(o.deck_pitch_meas_rad - then.euler_rad[1])});
+        ++tilts;
+      }
+      if (o.deck_pos_fresh) {
+        const tl::DeckState then = tl::DeckAt(s.ship, static_cast<double>(o.deck_pos_meas_tick) * dt);
+        worst_pos = std::max(worst_pos, (o.deck_pos_meas_N - then.p_NS_N).norm());
+        ++positions;
+      }
+    }
+    std::printf("%s: worst E15 error %.3g rad, E14 %.3g m\n", where.c_str(), worst_tilt, worst_pos);
+    EXPECT_GT(tilts, 100) << where;
+    EXPECT_GT(positions, 100) << where;
+    EXPECT_LT(worst_tilt, 1e-9) << where;
+    EXPECT_LT(worst_pos, 1e-9) << where;
   }
-  EXPECT_GT(solved, 100);
-  std::printf("worst E15 error: %.3g rad\n", worst);
-  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(Navigator, ParametersAreValidated) {

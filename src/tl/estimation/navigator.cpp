@@ -34,6 +34,9 @@ void Navigator::Reset() {
   out_ = NavigatorOutput{};
   counters_ = NavigatorCounters{};
   roll_prev_rad_ = pitch_prev_rad_ = 0.0;
+  e14_pending_ = Pending{};
+  e15_pending_ = Pending{};
+  angles_late_ = length_late_ = Lateness{};
   rel_started_ = false;
   rel_last_fix_tick_ = -1;
   heli_started_ = false;
@@ -101,35 +104,37 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
   snap.alpha_rad = f.cable_angles_heli.value[0];
   snap.beta_rad = f.cable_angles_heli.value[1];
   snap.length_m = f.cable_length.value[0];
-  snap.measured_here = false;
+  snap.angles_here = snap.length_here = snap.deck_here = false;
   out_.cable = {snap.alpha_rad, snap.beta_rad, snap.length_m};
-  // A fresh helicopter-end sample goes to the tick it was measured at as well.
+  // Each fresh cable sample also goes to the tick it was measured at.
   if (f.cable_angles_heli.fresh) {
-    if (const Snapshot* m = At(f.cable_angles_heli.measured_tick)) {
-      Snapshot& then = history_[static_cast<size_t>(m->tick % kHistory)];
-      then.measured_here = true;
-      then.alpha_here_rad = f.cable_angles_heli.value[0];
-      then.beta_here_rad = f.cable_angles_heli.value[1];
+    angles_late_ = {tick - f.cable_angles_heli.measured_tick, true};
+    if (Snapshot* m = At(f.cable_angles_heli.measured_tick)) {
+      m->angles_here = true;
+      m->alpha_here_rad = f.cable_angles_heli.value[0];
+      m->beta_here_rad = f.cable_angles_heli.value[1];
+    }
+  }
+  if (f.cable_length.fresh) {
+    length_late_ = {tick - f.cable_length.measured_tick, true};
+    if (Snapshot* m = At(f.cable_length.measured_tick)) {
+      m->length_here = true;
+      m->length_here_m = f.cable_length.value[0];
+    }
+  }
+  if (f.cable_angles_deck.fresh) {
+    if (Snapshot* m = At(f.cable_angles_deck.measured_tick)) {
+      m->deck_here = true;
+      m->alpha_s_here_rad = f.cable_angles_deck.value[0];
+      m->beta_s_here_rad = f.cable_angles_deck.value[1];
     }
   }
 
-  // 3. E14: the anchor by loop closure, at the tick the cable angles were measured.
+  // 3. E14: the anchor by loop closure, from the helicopter-end angles and the length of
+  // the tick they were measured at, with the helicopter estimate of that tick.
   out_.deck_pos_fresh = false;
-  if (f.cable_angles_heli.fresh && f.cable_length.valid) {
-    const Snapshot* s = At(f.cable_angles_heli.measured_tick);
-    if (s == nullptr) {
-      ++counters_.missing_history;
-    } else if (s->heli_valid) {
-      const Vec3 p = DeckPositionFromTether(s->p_NH_N, s->R_NH, params_.r_HC_H, snap.length_m,
-                                            f.cable_angles_heli.value[0], f.cable_angles_heli.value[1]);
-      for (int i = 0; i < 3; ++i) {
-        Count(deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]));
-      }
-      out_.deck_pos_meas_N = p;
-      out_.deck_pos_meas_tick = s->tick;
-      out_.deck_pos_fresh = true;
-    }
-  }
+  if (f.cable_angles_heli.fresh && f.cable_length.valid) e14_pending_.Push(f.cable_angles_heli.measured_tick);
+  SolveE14(tick);
   // The relative state: the tether vector of this tick's sample, no GNSS in it.
   if (params_.relative_from_tether) {
     const Snapshot* s = out_.deck_pos_fresh ? At(out_.deck_pos_meas_tick) : nullptr;
@@ -137,38 +142,11 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
     RelativeStep(tick, a_cmd_N, s != nullptr ? &r : nullptr, s != nullptr ? s->tick : -1);
   }
 
-  // 4. E15: deck roll and pitch from both ends of the cable, with the ship's heading.
+  // 4. E15: deck roll and pitch from both ends of the cable measured at one tick, with the
+  // ship's heading.
   out_.deck_tilt_fresh = false;
-  if (f.cable_angles_deck.fresh && f.ship_heading.valid) {
-    const Snapshot* s = At(f.cable_angles_deck.measured_tick);
-    if (s == nullptr) {
-      ++counters_.missing_history;
-    } else if (s->heli_valid && s->cable_valid) {
-      // Both ends measured at the same tick when the helicopter end's sample of that tick
-      // has arrived; else the one held then (the same when that end has no latency).
-      const double alpha = s->measured_here ? s->alpha_here_rad : s->alpha_rad;
-      const double beta = s->measured_here ? s->beta_here_rad : s->beta_rad;
-      const DeckTiltResult r = DeckTiltFromTether(
-          s->R_NH, alpha, beta, f.cable_angles_deck.value[0],
-          f.cable_angles_deck.value[1], f.ship_heading.value[0], roll_prev_rad_, pitch_prev_rad_,
-          params_.degenerate_tol);
-      if (r.status == DeckTiltStatus::kOk) {
-        ++counters_.tilt_solved;
-        roll_prev_rad_ = r.roll_rad;
-        pitch_prev_rad_ = r.pitch_rad;
-        Count(deck_.Update(kDeckRoll, s->tick, r.roll_rad));
-        Count(deck_.Update(kDeckPitch, s->tick, r.pitch_rad));
-        out_.deck_roll_meas_rad = r.roll_rad;
-        out_.deck_pitch_meas_rad = r.pitch_rad;
-        out_.deck_tilt_meas_tick = s->tick;
-        out_.deck_tilt_fresh = true;
-      } else if (r.status == DeckTiltStatus::kDegenerate) {
-        ++counters_.tilt_degenerate;
-      } else {
-        ++counters_.tilt_inconsistent;
-      }
-    }
-  }
+  if (f.cable_angles_deck.fresh && f.ship_heading.valid) e15_pending_.Push(f.cable_angles_deck.measured_tick);
+  SolveE15(tick, f);
 
   // 5. The ship's heading feeds the yaw channel directly.
   if (f.ship_heading.fresh) {
@@ -189,6 +167,134 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
   counters_.deck_rejected = health.rejected;
   out_.ready = heli_started_ && deck_started && snap.cable_valid;
   return out_.ready;
+}
+
+void Navigator::Pending::Push(long long t) {
+  if (size == static_cast<int>(tick.size())) Pop();  // the oldest cannot wait longer than the history
+  tick[static_cast<size_t>((head + size) % static_cast<int>(tick.size()))] = t;
+  ++size;
+}
+
+void Navigator::Pending::Pop() {
+  head = (head + 1) % static_cast<int>(tick.size());
+  --size;
+}
+
+Navigator::Snapshot* Navigator::At(long long tick) {
+  return const_cast<Snapshot*>(static_cast<const Navigator*>(this)->At(tick));
+}
+
+bool Navigator::AnglesAt(long long m, long long now, double* alpha, double* beta, bool* ready) const {
+  *ready = false;
+  const Snapshot* s = At(m);
+  if (s == nullptr) return true;
+  if (s->angles_here) {
+    *alpha = s->alpha_here_rad;
+    *beta = s->beta_here_rad;
+    *ready = true;
+    return true;
+  }
+  if (angles_late_.seen && now < m + angles_late_.age) return false;  // may still come
+  if (!s->cable_valid) return true;
+  // The latest measured before m (the one held at m when the stream has no latency).
+  for (long long j = m - 1; j > m - kHistory; --j) {
+    const Snapshot* p = At(j);
+    if (p == nullptr) break;
+    if (p->angles_here) {
+      *alpha = p->alpha_here_rad;
+      *beta = p->beta_here_rad;
+      *ready = true;
+      return true;
+    }
+  }
+  *alpha = s->alpha_rad;
+  *beta = s->beta_rad;
+  *ready = true;
+  return true;
+}
+
+bool Navigator::LengthAt(long long m, long long now, double* length, bool* ready) const {
+  *ready = false;
+  const Snapshot* s = At(m);
+  if (s == nullptr) return true;
+  if (s->length_here) {
+    *length = s->length_here_m;
+    *ready = true;
+    return true;
+  }
+  if (length_late_.seen && now < m + length_late_.age) return false;  // may still come
+  for (long long j = m - 1; j > m - kHistory; --j) {
+    const Snapshot* p = At(j);
+    if (p == nullptr) break;
+    if (p->length_here) {
+      *length = p->length_here_m;
+      *ready = true;
+      return true;
+    }
+  }
+  *length = s->length_m;
+  *ready = true;
+  return true;
+}
+
+void Navigator::SolveE14(long long now) {
+  // In the order the angles arrived, each as soon as its tick's length is known.
+  while (e14_pending_.size > 0) {
+    const long long m = e14_pending_.Front();
+    const Snapshot* s = At(m);
+    if (s == nullptr) {
+      ++counters_.missing_history;
+      e14_pending_.Pop();
+      continue;
+    }
+    double alpha = 0.0, beta = 0.0, length = 0.0;
+    bool angles_ready = false, length_ready = false;
+    if (!AnglesAt(m, now, &alpha, &beta, &angles_ready) || !LengthAt(m, now, &length, &length_ready)) return;
+    e14_pending_.Pop();
+    if (!s->heli_valid || !angles_ready || !length_ready) continue;
+    const Vec3 p = DeckPositionFromTether(s->p_NH_N, s->R_NH, params_.r_HC_H, length, alpha, beta);
+    for (int i = 0; i < 3; ++i) Count(deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]));
+    out_.deck_pos_meas_N = p;
+    out_.deck_pos_meas_tick = s->tick;
+    out_.deck_pos_fresh = true;
+  }
+}
+
+void Navigator::SolveE15(long long now, const SensorFrame& f) {
+  // In the order the deck-end angles arrived, each as soon as its tick's helicopter-end
+  // angles are known.
+  while (e15_pending_.size > 0) {
+    const long long m = e15_pending_.Front();
+    const Snapshot* s = At(m);
+    if (s == nullptr) {
+      ++counters_.missing_history;
+      e15_pending_.Pop();
+      continue;
+    }
+    double alpha = 0.0, beta = 0.0;
+    bool ready = false;
+    if (!AnglesAt(m, now, &alpha, &beta, &ready)) return;
+    e15_pending_.Pop();
+    if (!s->heli_valid || !s->cable_valid || !s->deck_here || !ready) continue;
+    const DeckTiltResult r = DeckTiltFromTether(s->R_NH, alpha, beta, s->alpha_s_here_rad, s->beta_s_here_rad,
+                                                f.ship_heading.value[0], roll_prev_rad_, pitch_prev_rad_,
+                                                params_.degenerate_tol);
+    if (r.status == DeckTiltStatus::kOk) {
+      ++counters_.tilt_solved;
+      roll_prev_rad_ = r.roll_rad;
+      pitch_prev_rad_ = r.pitch_rad;
+      Count(deck_.Update(kDeckRoll, s->tick, r.roll_rad));
+      Count(deck_.Update(kDeckPitch, s->tick, r.pitch_rad));
+      out_.deck_roll_meas_rad = r.roll_rad;
+      out_.deck_pitch_meas_rad = r.pitch_rad;
+      out_.deck_tilt_meas_tick = s->tick;
+      out_.deck_tilt_fresh = true;
+    } else if (r.status == DeckTiltStatus::kDegenerate) {
+      ++counters_.tilt_degenerate;
+    } else {
+      ++counters_.tilt_inconsistent;
+    }
+  }
 }
 
 void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_meas_N,

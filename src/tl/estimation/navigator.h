@@ -101,13 +101,40 @@ class Navigator {
     Mat3 R_NH = Mat3::Identity();
     bool cable_valid = false;
     double alpha_rad = 0.0, beta_rad = 0.0, length_m = 0.0;  // the cable sample held at this tick
-    // The helicopter-end angles measured at this tick, once they arrive (later, by the
-    // sensor's latency): E15 pairs them with the deck end's of the same tick.
-    bool measured_here = false;
-    double alpha_here_rad = 0.0, beta_here_rad = 0.0;
+    // The samples measured at this tick, once they arrive (later, by each sensor's latency):
+    // E14 pairs the helicopter-end angles with the length, E15 with the deck-end angles,
+    // all of one tick.
+    bool angles_here = false, length_here = false, deck_here = false;
+    double alpha_here_rad = 0.0, beta_here_rad = 0.0, length_here_m = 0.0;
+    double alpha_s_here_rad = 0.0, beta_s_here_rad = 0.0;
+  };
+  // The ticks whose E14 (helicopter-end angles arrived) or E15 (deck-end angles arrived)
+  // waits for the other sample of the same tick, in the order they arrived.
+  struct Pending {
+    std::array<long long, kHeliHistoryTicks> tick{};
+    int head = 0, size = 0;
+    void Push(long long t);
+    long long Front() const { return tick[static_cast<size_t>(head)]; }
+    void Pop();
+  };
+  // How late a stream's last sample came (ticks), and whether any has.
+  struct Lateness {
+    long long age = 0;
+    bool seen = false;
   };
   static constexpr int kHistory = kHeliHistoryTicks;
   const Snapshot* At(long long tick) const;  // null when tick is not in the buffer
+  Snapshot* At(long long tick);
+  // The helicopter-end angles (a, b) or the length (a) measured at tick m, as of `now`: that
+  // sample; or, once the stream has passed m without one (a sample of m would have come by
+  // m + its lateness), the latest measured before m. Returns false while it may still come;
+  // *ready false with true: none usable (the stream was not valid at m).
+  bool AnglesAt(long long m, long long now, double* alpha, double* beta, bool* ready) const;
+  bool LengthAt(long long m, long long now, double* length, bool* ready) const;
+  Pending e14_pending_, e15_pending_;
+  Lateness angles_late_, length_late_;
+  void SolveE14(long long now);
+  void SolveE15(long long now, const SensorFrame& f);
 
   NavigatorParams params_;
   HeliEstimator heli_;
