@@ -138,12 +138,12 @@ TEST(Navigator, CableSolvesPairTheSamplesOfOneTick) {
     const std::string where = std::string("heli ") + c.heli_s + " s, deck " + c.deck_s + " s, length " + c.length_s + " s";
     std::vector<std::string> set = {"sensing.ideal=true"};
     for (const auto& [key, latency] : {std::pair{"cable_angles_heli", c.heli_s}, std::pair{"cable_angles_deck", c.deck_s}}) {
-      for (const std::string kv : {std::string(".ideal=false"), std::string(".sigma_deg=0"), std::string(".quantum_deg=0"),
+      for (const std::string& kv : {std::string(".ideal=false"), std::string(".sigma_deg=0"), std::string(".quantum_deg=0"),
                                    std::string(".latency_s=") + latency}) {
         set.push_back(std::string("sensing.") + key + kv);
       }
     }
-    for (const std::string kv : {std::string(".ideal=false"), std::string(".sigma_m=0"), std::string(".quantum_m=0"),
+    for (const std::string& kv : {std::string(".ideal=false"), std::string(".sigma_m=0"), std::string(".quantum_m=0"),
                                  std::string(".latency_s=") + c.length_s}) {
       set.push_back("sensing.cable_length" + kv);
     }
