@@ -53,8 +53,11 @@ const std::vector<GoldenCase>& Cases() {
        {"paper-measured", "--set", "controller.dt_hlc_s=0.1", "--set", "sensing.body_rates.latency_s=0.02",
         "--set", "sim.duration_s=30"}},
       {"paper-literal-measured", {"paper-literal", "--set", "sensing.mode=measured", "--set", "sim.duration_s=30"}},
+      // A run that ends early on a deck strike: the helicopter end's cable angles 0.16 s
+      // late (0.08 s struck until the navigator paired the cable's samples of one tick and
+      // fused its late tether samples as of their tick; it now completes).
       {"paper-measured-strike",
-       {"paper-measured", "--set", "sensing.cable_angles_heli.latency_s=0.08", "--set", "sim.duration_s=30"}},
+       {"paper-measured", "--set", "sensing.cable_angles_heli.latency_s=0.16", "--set", "sim.duration_s=30"}},
       {"open-loop", {"open-loop.yaml"}, {"open-loop.yaml", "open-loop.csv"}},
   };
   return k;

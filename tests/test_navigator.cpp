@@ -14,6 +14,7 @@
 
 #include "tl/config/scenario.h"
 #include "tl/estimation/navigator.h"
+#include "tl/estimation/pos_vel_filter.h"
 #include "tl/estimation/tether_geometry.h"
 #include "tl/plant/plant.h"
 #include "tl/sensors/sensor_suite.h"
@@ -186,6 +187,35 @@ TEST(Navigator, CableSolvesPairTheSamplesOfOneTick) {
     EXPECT_LT(worst_tilt, 1e-9) << where;
     EXPECT_LT(worst_pos, 1e-9) << where;
   }
+}
+
+// A late position sample is the position of its own tick, r(now) - late v(now) (H = [1,
+// -late]): noise-free samples of a uniformly accelerated track, three ticks late, bring the
+// filter onto the track (the acceleration over the delay given as the navigator gives it);
+// at no delay it is FusePosition to the bit. (The navigator used to move the sample by the
+// velocity estimate and fuse it as a sample of now: with the cable length 60 ms late, its
+// deck position diverged on paper-measured, 3.6e16 m RMS.)
+TEST(PosVelFilter, DelayedPositionIsTheSampleOfItsTick) {
+  const double dt = 0.02, a = 0.3, r2 = 1e-8, q = 0.25;
+  const auto truth = [&](double t) { return 0.5 + 0.2 * t + 0.5 * a * t * t; };
+  tl::PosVelFilter f{truth(0.0), 0.0, r2, 0.0, 1.0};
+  const int late = 3;
+  for (int k = 1; k <= 500; ++k) {
+    f.Predict(dt, a, q);
+    if (k < late) continue;
+    const double tau = late * dt;
+    f.FuseDelayedPosition(truth((k - late) * dt) - 0.5 * tau * tau * a, tau, r2);
+  }
+  EXPECT_NEAR(f.p_m, truth(500 * dt), 1e-6);
+  EXPECT_NEAR(f.v_mps, 0.2 + a * 500 * dt, 1e-5);
+  tl::PosVelFilter g{1.0, 0.5, 0.3, 0.1, 0.7}, h = g;
+  g.FusePosition(1.2, r2);
+  h.FuseDelayedPosition(1.2, 0.0, r2);
+  EXPECT_EQ(g.p_m, h.p_m);
+  EXPECT_EQ(g.v_mps, h.v_mps);
+  EXPECT_EQ(g.Ppp, h.Ppp);
+  EXPECT_EQ(g.Ppv, h.Ppv);
+  EXPECT_EQ(g.Pvv, h.Pvv);
 }
 
 TEST(Navigator, ParametersAreValidated) {

@@ -317,12 +317,19 @@ void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_
     rel_[i].Predict(dt, std::isfinite(u) ? u : 0.0, q);
   }
   if (r_meas_N == nullptr) return;
-  // Fuse the sample, moved to this tick by the relative velocity when it is late.
+  // Fuse the sample; a late one as the position of its tick, r(now) - late v(now) + late^2 u / 2
+  // with the input u held over the delay.
   const double late_s = static_cast<double>(tick - meas_tick) * dt;
   for (int i = 0; i < 3; ++i) {
-    const double z = (*r_meas_N)[i] + rel_[i].v_mps * late_s;
-    if (!std::isfinite(z)) return;
-    rel_[i].FusePosition(z, R);
+    if (!std::isfinite((*r_meas_N)[i])) return;
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (late_s == 0.0) {
+      rel_[i].FusePosition((*r_meas_N)[i], R);
+    } else {
+      const double u = out_.deck.a_NS_N[i] - a_cmd_N[i];
+      rel_[i].FuseDelayedPosition((*r_meas_N)[i] - 0.5 * late_s * late_s * (std::isfinite(u) ? u : 0.0), late_s, R);
+    }
   }
   rel_last_fix_tick_ = meas_tick;
 }

@@ -32,6 +32,20 @@ struct PosVelFilter {
     Ppv -= k0 * Ppv;
     Ppp -= k0 * Ppp;
   }
+  // Scalar update with a position sample z measured late_s before now (s, > 0), of variance
+  // r2, the acceleration over the delay accounted for by the caller: z = p - late_s v, so
+  // H = [1 -late_s] (the sample is not moved by the velocity estimate, whose error it
+  // would then carry without the covariance knowing).
+  void FuseDelayedPosition(double z, double late_s, double r2) {
+    const double h0 = Ppp - late_s * Ppv, h1 = Ppv - late_s * Pvv;  // P H^T
+    const double S = h0 - late_s * h1 + r2;
+    const double k0 = h0 / S, k1 = h1 / S, nu = z - (p_m - late_s * v_mps);
+    p_m += k0 * nu;
+    v_mps += k1 * nu;
+    Ppp -= k0 * h0;
+    Ppv -= k0 * h1;
+    Pvv -= k1 * h1;
+  }
   // Scalar update with a velocity sample z of variance r2 (H = [0 1]).
   void FuseVelocity(double z, double r2) {
     const double S = Pvv + r2;
