@@ -134,6 +134,11 @@ BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_on_transient_aware, "paper-rob
 BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_latency_20ms, "paper-robust", "controller.latency_s=0.02")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The robust formulation on sensors (its sensor-age compensation: one RK4 step of the model
+// a tick) against paper-measured's own transient-aware one.
+BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_measured_robust, "paper-measured", "controller.hlc=robust")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The spectral deck's making, as the loader does for sea-state-4 (200 components drawn,
 // their RAOs, the knots over its 300 s): against BM_Run20sNoOutput/sea_state_4.
