@@ -58,6 +58,17 @@ tl::SensorTruth SensorTruthOf(const tl::AutopilotInput& in, const tl::StateVec& 
   return t;
 }
 
+// The autopilot's input on sensors at state x: this tick's frame (sampled into *frame) and
+// the yaw damper's state; the truth beside it for comparison.
+tl::AutopilotInput MeasuredInput(const tl::Scenario& s, const tl::StateVec& x, long long k,
+                                 tl::SensorSuiteState* sensors, tl::SensorFrame* frame) {
+  tl::AutopilotInput in = TruthInput(s, x, k);
+  (void)tl::StepSensorSuite(s.sensing.sensors, sensors, k, SensorTruthOf(in, x), frame);
+  in.frame = frame;
+  in.r_fb = x[12];
+  return in;
+}
+
 TEST(Autopilot, IncludesNothingOfThePlantShipSimOrLoader) {
   // Every header reached from src/tl/autopilot/, followed through the project's includes.
   const fs::path src = fs::path(TL_SOURCE_DIR) / "src";
@@ -129,10 +140,7 @@ TEST(Autopilot, RobustCarriesLateGyroSamplesToTheTickTheyAreUsedAt) {
   tl::StateVec x = tl::InitialState(s);
   double late = 0, compensated = 0;
   for (long long k = 0; k < 300; ++k) {
-    tl::AutopilotInput in = TruthInput(s, x, k);
-    (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, SensorTruthOf(in, x), &frame);
-    in.frame = &frame;
-    in.r_fb = x[12];
+    const tl::AutopilotInput in = MeasuredInput(s, x, k, &sensors, &frame);
     ASSERT_EQ(ap.Step(in), tl::AutopilotStatus::kOk) << k;
     if (k >= 100) {
       late += (frame.body_rates.value - in.heli.w_NH_H).squaredNorm();
@@ -162,10 +170,7 @@ double WorstZCorrection(const std::string& latency_s) {
   std::deque<tl::Inputs> line(static_cast<size_t>(s.latency_ticks), ap.trim());
   double worst = 0.0;
   for (long long k = 0; k < 1000; ++k) {
-    tl::AutopilotInput in = TruthInput(s, x, k);
-    (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, SensorTruthOf(in, x), &frame);
-    in.frame = &frame;
-    in.r_fb = x[12];
+    const tl::AutopilotInput in = MeasuredInput(s, x, k, &sensors, &frame);
     EXPECT_EQ(ap.Step(in), tl::AutopilotStatus::kOk) << k;
     if (k >= 250) {
       const tl::ModelCorrection& c = ap.model_error()->estimate();

@@ -44,6 +44,17 @@ Flight FlightAt(double t) {
   return f;
 }
 
+// What the sensors measure of that flight over the deck: the helicopter, both ends of the
+// cable, the ship's heading.
+tl::SensorTruth TruthOf(const tl::Scenario& s, const Flight& f, const tl::DeckState& deck) {
+  const tl::Mat3 R = tl::RotationFromEuler(f.euler);
+  const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
+  tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
+  tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
+  tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
+  return truth;
+}
+
 struct RelativeErrors {
   double pos_rms_m = 0.0, vel_rms_mps = 0.0, abs_pos_rms_m = 0.0;
   bool ready_by_0p2s = false;
@@ -65,12 +76,7 @@ RelativeErrors Fly(const tl::Scenario& s) {
     const double t = static_cast<double>(k) * dt;
     const Flight f = FlightAt(t);
     const tl::DeckState deck = tl::DeckAt(s.ship, t);
-    const tl::Mat3 R = tl::RotationFromEuler(f.euler);
-    const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
-    tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
-    tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
-    tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
-    EXPECT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame), tl::SensorStatus::kOk) << k;
+    EXPECT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, TruthOf(s, f, deck), &frame), tl::SensorStatus::kOk) << k;
     // The commanded acceleration of the interval that ends now: the true one at its start.
     const bool ready = nav.Step(k, frame, a_prev, 0.0);
     a_prev = f.a;
@@ -160,12 +166,8 @@ TEST(Navigator, CableSolvesPairTheSamplesOfOneTick) {
       const double t = static_cast<double>(k) * dt;
       const Flight f = FlightAt(t);
       const tl::DeckState deck = tl::DeckAt(s.ship, t);
-      const tl::Mat3 R = tl::RotationFromEuler(f.euler);
-      const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
-      tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
-      tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
-      tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
-      ASSERT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame), tl::SensorStatus::kOk) << k;
+      ASSERT_EQ(tl::StepSensorSuite(s.sensing.sensors, &sensors, k, TruthOf(s, f, deck), &frame), tl::SensorStatus::kOk)
+          << k;
       (void)nav.Step(k, frame, f.a, 0.0);
       const tl::NavigatorOutput& o = nav.output();
       if (t < 1.0) continue;

@@ -184,56 +184,50 @@ Navigator::Snapshot* Navigator::At(long long tick) {
   return const_cast<Snapshot*>(static_cast<const Navigator*>(this)->At(tick));
 }
 
-bool Navigator::AnglesAt(long long m, long long now, double* alpha, double* beta, bool* ready) const {
-  *ready = false;
+bool Navigator::SampleOf(long long m, long long now, const Lateness& late, bool Snapshot::*here, bool need_valid,
+                         const Snapshot** from, bool* held) const {
+  *from = nullptr;
+  *held = false;
   const Snapshot* s = At(m);
   if (s == nullptr) return true;
-  if (s->angles_here) {
-    *alpha = s->alpha_here_rad;
-    *beta = s->beta_here_rad;
-    *ready = true;
+  if (s->*here) {
+    *from = s;
     return true;
   }
-  if (angles_late_.seen && now < m + angles_late_.age) return false;  // may still come
-  if (!s->cable_valid) return true;
+  if (late.seen && now < m + late.age) return false;  // may still come
+  if (need_valid && !s->cable_valid) return true;
   // The latest measured before m (the one held at m when the stream has no latency).
   for (long long j = m - 1; j > m - kHistory; --j) {
     const Snapshot* p = At(j);
     if (p == nullptr) break;
-    if (p->angles_here) {
-      *alpha = p->alpha_here_rad;
-      *beta = p->beta_here_rad;
-      *ready = true;
+    if (p->*here) {
+      *from = p;
       return true;
     }
   }
-  *alpha = s->alpha_rad;
-  *beta = s->beta_rad;
-  *ready = true;
+  *from = s;
+  *held = true;
+  return true;
+}
+
+bool Navigator::AnglesAt(long long m, long long now, double* alpha, double* beta, bool* ready) const {
+  const Snapshot* p = nullptr;
+  bool held = false;
+  if (!SampleOf(m, now, angles_late_, &Snapshot::angles_here, true, &p, &held)) return false;
+  *ready = p != nullptr;
+  if (p != nullptr) {
+    *alpha = held ? p->alpha_rad : p->alpha_here_rad;
+    *beta = held ? p->beta_rad : p->beta_here_rad;
+  }
   return true;
 }
 
 bool Navigator::LengthAt(long long m, long long now, double* length, bool* ready) const {
-  *ready = false;
-  const Snapshot* s = At(m);
-  if (s == nullptr) return true;
-  if (s->length_here) {
-    *length = s->length_here_m;
-    *ready = true;
-    return true;
-  }
-  if (length_late_.seen && now < m + length_late_.age) return false;  // may still come
-  for (long long j = m - 1; j > m - kHistory; --j) {
-    const Snapshot* p = At(j);
-    if (p == nullptr) break;
-    if (p->length_here) {
-      *length = p->length_here_m;
-      *ready = true;
-      return true;
-    }
-  }
-  *length = s->length_m;
-  *ready = true;
+  const Snapshot* p = nullptr;
+  bool held = false;
+  if (!SampleOf(m, now, length_late_, &Snapshot::length_here, false, &p, &held)) return false;
+  *ready = p != nullptr;
+  if (p != nullptr) *length = held ? p->length_m : p->length_here_m;
   return true;
 }
 

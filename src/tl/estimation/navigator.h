@@ -131,6 +131,11 @@ class Navigator {
   // *ready false with true: none usable (the stream was not valid at m).
   bool AnglesAt(long long m, long long now, double* alpha, double* beta, bool* ready) const;
   bool LengthAt(long long m, long long now, double* length, bool* ready) const;
+  // Which snapshot holds that sample of the stream flagged by `here`: *from (null: none
+  // usable; need_valid: the cable must have been valid at m), *held when it is m's held
+  // value rather than one measured then. False while it may still come.
+  bool SampleOf(long long m, long long now, const Lateness& late, bool Snapshot::*here, bool need_valid,
+                const Snapshot** from, bool* held) const;
   Pending e14_pending_, e15_pending_;
   Lateness angles_late_, length_late_;
   void SolveE14(long long now);
