@@ -79,7 +79,7 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   // engages on its first estimates (measured: once the navigator is ready).
   if (nav_) {
     // The acceleration commanded for the interval that ends now: made latency_ticks before.
-    Vec3& a_acted = a_cmd_sent_[static_cast<size_t>(in.tick % static_cast<long long>(a_cmd_sent_.size()))];
+    const Vec3& a_acted = a_cmd_sent_[static_cast<size_t>(in.tick % static_cast<long long>(a_cmd_sent_.size()))];
     const bool ready = nav_->Step(in.tick, *in.frame, a_acted, in.r_fb);
     if (nav_->counters().tick_not_increasing != 0) return AutopilotStatus::kNavigatorTickNotIncreasing;
     const NavigatorOutput& o = nav_->output();

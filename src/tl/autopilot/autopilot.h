@@ -2,12 +2,15 @@
 // vehicle's sensors give and returns the actuator commands and a status. It owns the
 // navigator (measured mode), the HLC, the LLC and their timing on integer ticks; it
 // composes the LLC's reference from the HLC's solution, holds commands between updates,
-// flies the hover trim until the navigator is ready, and feeds its commanded acceleration
-// back to the navigator. It sees measurements only: nothing of plant/, ship/ or sim/ is
-// included, and Step allocates nothing and never throws.
+// flies the hover trim until the navigator is ready, and feeds the navigator the commanded
+// acceleration that acted over each tick (made controller.latency_s before). It sees
+// measurements only: nothing of plant/, ship/ or sim/ is included, and Step allocates
+// nothing and never throws.
 // With controller.hlc robust it also owns the model-error estimator (fed each tick with the
 // command that acted over the tick before, from a ring of what it sent) and flies the HLC
-// and LLC on its estimates predicted latency_ticks ahead (tl/control/predictor.h).
+// and LLC on its estimates predicted latency_ticks ahead (tl/control/predictor.h); on
+// sensors it first carries the late gyro and helicopter-end cable samples to the tick they
+// are used at (controller.robust.compensate_sensor_latency, docs/robust.md).
 #pragma once
 
 #include <optional>
@@ -119,9 +122,10 @@ class Autopilot {
   // [a, b, dcol], dped, tension; the hover trim's until replaced), the ones in flight in the
   // order they act (scratch for the prediction).
   std::optional<ModelErrorEstimator> model_error_;
-  // Sensor-age compensation (measured mode): per tick (modulo kAgeTicks), what the
-  // compensated estimate's model said over that tick -- the body angular acceleration under
-  // the command that acted then, the Euler rates -- and the cable's geometric direction.
+  // Sensor-age compensation (measured mode): per tick (modulo kAgeTicks), what the nominal
+  // model said of the compensated estimate over that tick, under the command that acted
+  // then -- the mean rates of change of the body rates and of the Euler angles (one RK4
+  // step) -- and the cable's geometric and flown directions.
   struct AgeRecord {
     long long tick = -1;
     Vec3 w_dot_H = Vec3::Zero(), euler_rate = Vec3::Zero(), l_geo_H = Vec3::UnitZ();
@@ -131,7 +135,7 @@ class Autopilot {
   static constexpr int kAgeTicks = kHeliHistoryTicks;
   std::vector<AgeRecord> ages_;
   // Carries the gyro rates, the attitude and the cable angles of out_ from the ticks they
-  // were measured at to `tick`; Record stores this tick's AgeRecord.
+  // were measured at to `tick`; RecordSampleAges stores this tick's AgeRecord.
   void CompensateSampleAges(long long tick, const SensorFrame& f);
   // The ring's slot of the command sent at `tick` (ticks before the first hold the trim).
   SentCommand& SentSlot(long long tick);
