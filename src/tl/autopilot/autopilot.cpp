@@ -190,19 +190,17 @@ long long Autopilot::SampleAge(long long tick, long long measured_tick, bool val
 
 void Autopilot::CompensateSampleAges(long long tick, const SensorFrame& f) {
   const double dt = params_.dt_s;
-  // A sample's age in ticks (0 when it has none or it is older than the records).
-  const auto age = [&](long long measured_tick, bool valid) { return SampleAge(tick, measured_tick, valid); };
   const auto record = [&](long long j) -> const AgeRecord* {
     const AgeRecord& r = ages_[static_cast<size_t>(j % kAgeTicks)];
     return r.tick == j ? &r : nullptr;
   };
-  const long long age_w = age(f.body_rates.measured_tick, f.body_rates.valid);
+  const long long age_w = SampleAge(tick, f.body_rates.measured_tick, f.body_rates.valid);
   // The filter's attitude integrates the gyros, so it is as old as they are; passed through
   // (exact sensors), it is the AHRS sample's own age.
   const long long age_e = params_.navigator->heli_passthrough
-                              ? age(f.ahrs_euler.measured_tick, f.ahrs_euler.valid)
+                              ? SampleAge(tick, f.ahrs_euler.measured_tick, f.ahrs_euler.valid)
                               : age_w;
-  const long long age_c = age(f.cable_angles_heli.measured_tick, f.cable_angles_heli.valid);
+  const long long age_c = SampleAge(tick, f.cable_angles_heli.measured_tick, f.cable_angles_heli.valid);
 
   // Rates and attitude: the model's angular acceleration and the Euler rates over each tick
   // since they were measured (a tick without a record adds nothing).

@@ -231,16 +231,20 @@ bool Navigator::LengthAt(long long m, long long now, double* length, bool* ready
   return true;
 }
 
+const Navigator::Snapshot* Navigator::PendingFront(Pending* q) {
+  while (q->size > 0) {
+    if (const Snapshot* s = At(q->Front())) return s;
+    ++counters_.missing_history;
+    q->Pop();
+  }
+  return nullptr;
+}
+
 void Navigator::SolveE14(long long now) {
-  // In the order the angles arrived, each as soon as its tick's length is known.
-  while (e14_pending_.size > 0) {
-    const long long m = e14_pending_.Front();
-    const Snapshot* s = At(m);
-    if (s == nullptr) {
-      ++counters_.missing_history;
-      e14_pending_.Pop();
-      continue;
-    }
+  // In the order the angles arrived, each as soon as its tick's length is known. All go to
+  // the deck filter; the relative filter takes the last of the tick (deck_pos_meas_*).
+  while (const Snapshot* s = PendingFront(&e14_pending_)) {
+    const long long m = s->tick;
     double alpha = 0.0, beta = 0.0, length = 0.0;
     bool angles_ready = false, length_ready = false;
     if (!AnglesAt(m, now, &alpha, &beta, &angles_ready) || !LengthAt(m, now, &length, &length_ready)) return;
@@ -257,14 +261,8 @@ void Navigator::SolveE14(long long now) {
 void Navigator::SolveE15(long long now, const SensorFrame& f) {
   // In the order the deck-end angles arrived, each as soon as its tick's helicopter-end
   // angles are known.
-  while (e15_pending_.size > 0) {
-    const long long m = e15_pending_.Front();
-    const Snapshot* s = At(m);
-    if (s == nullptr) {
-      ++counters_.missing_history;
-      e15_pending_.Pop();
-      continue;
-    }
+  while (const Snapshot* s = PendingFront(&e15_pending_)) {
+    const long long m = s->tick;
     double alpha = 0.0, beta = 0.0;
     bool ready = false;
     if (!AnglesAt(m, now, &alpha, &beta, &ready)) return;
@@ -306,9 +304,11 @@ void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_
   // Predict one tick with the input a_deck - a_cmd held over it (the deck filter's
   // acceleration of the last tick, the LLC's command of the interval).
   const double q = params_.rel_accel_psd * params_.rel_accel_psd;
+  Vec3 u;
   for (int i = 0; i < 3; ++i) {
-    const double u = out_.deck.a_NS_N[i] - a_cmd_N[i];
-    rel_[i].Predict(dt, std::isfinite(u) ? u : 0.0, q);
+    const double ui = out_.deck.a_NS_N[i] - a_cmd_N[i];
+    u[i] = std::isfinite(ui) ? ui : 0.0;
+    rel_[i].Predict(dt, u[i], q);
   }
   if (r_meas_N == nullptr) return;
   // Fuse the sample; a late one as the position of its tick, r(now) - late v(now) + late^2 u / 2
@@ -321,8 +321,7 @@ void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_
     if (late_s == 0.0) {
       rel_[i].FusePosition((*r_meas_N)[i], R);
     } else {
-      const double u = out_.deck.a_NS_N[i] - a_cmd_N[i];
-      rel_[i].FuseDelayedPosition((*r_meas_N)[i] - 0.5 * late_s * late_s * (std::isfinite(u) ? u : 0.0), late_s, R);
+      rel_[i].FuseDelayedPosition((*r_meas_N)[i] - 0.5 * late_s * late_s * u[i], late_s, R);
     }
   }
   rel_last_fix_tick_ = meas_tick;

@@ -137,6 +137,9 @@ class Navigator {
   bool SampleOf(long long m, long long now, const Lateness& late, bool Snapshot::*here, bool need_valid,
                 const Snapshot** from, bool* held) const;
   Pending e14_pending_, e15_pending_;
+  // The first of q whose tick is still in the history (those gone are counted as
+  // missing_history and dropped); null when none is left.
+  const Snapshot* PendingFront(Pending* q);
   Lateness angles_late_, length_late_;
   void SolveE14(long long now);
   void SolveE15(long long now, const SensorFrame& f);
