@@ -21,6 +21,11 @@ using Mat = Eigen::Matrix<double, kN, kN>;
 // State layout: level at 0, then q_i at Qi(i), q_i' at Qi(i) + 1, omega_i at Wi(i).
 constexpr int Qi(int i) { return 1 + 3 * i; }
 constexpr int Wi(int i) { return 3 + 3 * i; }
+// States in use: the level and num_modes oscillators. The rest of x and P is zero and is
+// left alone: the covariance is updated as the fixed-size leading N x N block alone.
+constexpr int ActiveStates(int num_modes) { return 1 + 3 * num_modes; }
+template <int N>
+using Cov = Eigen::Matrix<double, N, N>;
 
 constexpr double kFreqSigmaFraction = 0.3;  // prior 1-sigma of omega, fraction of the guess
 constexpr double kMinFreqRatio = 1.5;       // least ratio between two modes' frequencies
@@ -38,6 +43,27 @@ constexpr double kMaxAmpSigmas = 3.0;       // a mode amplitude above this * pri
 // after a channel's first sample, until the oscillators have locked onto the signal.
 constexpr double kFreqHoldPeriods = 1.0;
 
+// h.dot(v) for the measurement row h = [1, (1, 0, 0) per mode], in the order of Eigen's
+// SSE2 reduction of a 10-vector (even lanes and odd lanes apart, then the two added), so
+// the outputs are those of the full 10 x 10 expressions this replaces, to the bit.
+double HDot(int m, const Vec& v) {
+  double even = v[0], odd = v[Qi(0)];
+  for (int i = 1; i < m; ++i) (Qi(i) % 2 == 0 ? even : odd) += v[Qi(i)];
+  return even + odd;
+}
+
+// P h for the same h: the level's column plus each q's column, summed in column order.
+template <int N>
+Vec PTimesH(int m, const Cov<N>& P) {
+  Vec out = Vec::Zero();
+  for (int j = 0; j < N; ++j) {
+    double sum = P(j, 0);
+    for (int i = 0; i < m; ++i) sum += P(j, Qi(i));
+    out[j] = sum;
+  }
+  return out;
+}
+
 // Closed-form rotation of one oscillator q'' = -w^2 q over dt (dt may be negative).
 inline void RotateMode(double w, double dt, double* q, double* qd) {
   const double c = std::cos(w * dt), s = std::sin(w * dt);
@@ -50,7 +76,8 @@ inline void RotateMode(double w, double dt, double* q, double* qd) {
 // Jacobian of the closed-form rotation (block diagonal: one 3x3 block per mode, including
 // d/domega) and Qd the oscillator's exact discretisation of white acceleration noise at the
 // current omega (cross terms with omega neglected).
-void Propagate(const DeckEstimatorParams& p, int c, double dt, Vec* x, Mat* P) {
+template <int N>
+void Propagate(const DeckEstimatorParams& p, int c, double dt, Vec* x, Cov<N>* P) {
   if (dt <= 0.0) return;
   const double sig2 = p.mode_accel_psd[c] * p.mode_accel_psd[c];
   const double fw2 = p.freq_walk_radps_per_sqrt_s * p.freq_walk_radps_per_sqrt_s;
@@ -64,8 +91,8 @@ void Propagate(const DeckEstimatorParams& p, int c, double dt, Vec* x, Mat* P) {
     f << cs, sn / w, -q0 * dt * sn + v0 * (dt * cs / w - sn / (w * w)),  //
         -w * sn, cs, -q0 * (sn + wt * cs) - v0 * dt * sn,                 //
         0.0, 0.0, 1.0;
-    P->middleCols<3>(k) = (P->middleCols<3>(k) * f.transpose()).eval();
-    P->middleRows<3>(k) = (f * P->middleRows<3>(k)).eval();
+    P->template middleCols<3>(k) = (P->template middleCols<3>(k) * f.transpose()).eval();
+    P->template middleRows<3>(k) = (f * P->template middleRows<3>(k)).eval();
     // Integral of Phi(tau) b b^T Phi(tau)^T over the gap, b = [0, 1].
     (*P)(k, k) += sig2 * (0.5 * dt - 0.5 * sn * cs / w) / (w * w);
     (*P)(k, k + 1) += sig2 * sn * sn / (2.0 * w * w);
@@ -81,7 +108,8 @@ void Propagate(const DeckEstimatorParams& p, int c, double dt, Vec* x, Mat* P) {
 // Bound every variance by its prior (level, q, q' from amplitude_sigma, omega from the
 // guess): combinations the data cannot separate (an unexcited mode's frequency, a slow mode
 // against the level) would otherwise grow without limit. D P D keeps P positive.
-void CapVariances(const DeckEstimatorParams& p, int c, const Vec& x, Mat* P) {
+template <int N>
+void CapVariances(const DeckEstimatorParams& p, int c, const Vec& x, Cov<N>* P) {
   const double amp = p.amplitude_sigma[c];
   std::array<double, kN> cap{};
   cap[0] = amp * amp;
@@ -91,7 +119,7 @@ void CapVariances(const DeckEstimatorParams& p, int c, const Vec& x, Mat* P) {
     cap[Qi(i) + 1] = x[Wi(i)] * x[Wi(i)] * amp * amp;
     cap[Wi(i)] = w_sigma * w_sigma;
   }
-  for (int k = 0; k < 1 + 3 * p.num_modes; ++k) {
+  for (int k = 0; k < N; ++k) {
     const double var = (*P)(k, k);
     if (var <= cap[k]) continue;
     const double f = std::sqrt(cap[k] / var);
@@ -224,7 +252,10 @@ void DeckEstimator::ConstrainModes(StateVec* x) const {
 bool DeckEstimator::Diverged(DeckChannel c) const {
   // Innovations consistently far out, an implausible amplitude or a non-finite state.
   const Channel& ch = ch_[c];
-  if (!(ch.nis_avg <= kNisRestart) || !ch.x.allFinite() || !ch.P.allFinite()) return true;
+  const int n = ActiveStates(params_.num_modes);
+  if (!(ch.nis_avg <= kNisRestart) || !ch.x.head(n).allFinite() || !ch.P.topLeftCorner(n, n).allFinite()) {
+    return true;
+  }
   const double amp_max = kMaxAmpSigmas * params_.amplitude_sigma[c];
   for (int i = 0; i < params_.num_modes; ++i) {
     const double w = ch.x[Wi(i)];
@@ -265,18 +296,29 @@ DeckUpdateStatus DeckEstimator::Update(DeckChannel c, long long measured_tick, d
   // First sample, or a filter that has lost the signal for good: start the channel afresh.
   if (ch.fused == 0 || Diverged(c)) Initialise(c, measured_tick, value);
 
+  // One mode: the filter at the size of its four states. Two and three modes keep the
+  // full 10 x 10 covariance: at 7 x 7, Eigen's products round differently (in the last
+  // bit), and outputs made before this keep theirs.
+  if (params_.num_modes == 1) return Fuse<ActiveStates(1)>(c, measured_tick, value);
+  return Fuse<kN>(c, measured_tick, value);
+}
+
+template <int N>
+DeckUpdateStatus DeckEstimator::Fuse(DeckChannel c, long long measured_tick, double value) {
+  Channel& ch = ch_[c];
   // Propagate a copy to the sample's tick. While the recent innovations are too large for
   // the covariance (fast NIS average above kNisInflateFrom) the covariance is inflated by
   // their ratio (fading memory), so a filter that has lost the signal re-acquires it.
+  const int m = params_.num_modes;
   Vec x = ch.x;
-  Mat P = ch.P;
+  Cov<N> P = ch.P.topLeftCorner<N, N>();
   Propagate(params_, c, (measured_tick - ch.tick) * params_.tick_s, &x, &P);
   const double inflate = std::max(1.0, ch.nis_fast / kNisInflateFrom);
-  P *= inflate;
+  if (inflate != 1.0) P *= inflate;
   CapVariances(params_, c, x, &P);
   if ((measured_tick - ch.first_tick) * params_.tick_s < freq_hold_s_) {
     // Frequencies held: uncorrelated with the rest, so they get no gain.
-    for (int i = 0; i < params_.num_modes; ++i) {
+    for (int i = 0; i < m; ++i) {
       const double var = P(Wi(i), Wi(i));
       P.row(Wi(i)).setZero();
       P.col(Wi(i)).setZero();
@@ -285,14 +327,11 @@ DeckUpdateStatus DeckEstimator::Update(DeckChannel c, long long measured_tick, d
   }
 
   // Innovation of value = level + sum q, with H = [1, (1, 0, 0) per mode].
-  Vec h = Vec::Zero();
-  h[0] = 1.0;
-  for (int i = 0; i < params_.num_modes; ++i) h[Qi(i)] = 1.0;
-  double nu = value - h.dot(x);
+  double nu = value - HDot(m, x);
   if (c == kDeckYaw) nu = WrapAngle(nu);
   const double r = params_.meas_sigma[c] * params_.meas_sigma[c];
-  Vec ph = P * h;
-  double s = std::max(h.dot(ph), 0.0) + r;  // HPH' >= 0 but for rounding
+  Vec ph = PTimesH(m, P);
+  double s = std::max(HDot(m, ph), 0.0) + r;  // HPH' >= 0 but for rounding
   const double nis = nu * nu / s;
   const bool outside = !(nis <= params_.gate_sigma * params_.gate_sigma);
   const bool gate_open = ch.nis_fast >= kNisGateOpen;
@@ -311,21 +350,23 @@ DeckUpdateStatus DeckEstimator::Update(DeckChannel c, long long measured_tick, d
   ch.nis_fast = ch.nis_fast / inflate + kNisAlphaFast * (nis_clamped - ch.nis_fast / inflate);
   if (gate_open && outside) {
     P(0, 0) += nu * nu;
-    ph = P * h;
-    s = std::max(h.dot(ph), 0.0) + r;
+    ph = PTimesH(m, P);
+    s = std::max(HDot(m, ph), 0.0) + r;
   }
 
   // Scalar EKF update. Covariance in Joseph form (I - k h')P(I - k h')' + r k k', written
   // out as P - k ph' - ph k' + s k k' (valid for any gain, O(n^2)), then symmetrised.
   const Vec k = ph / s;
   x += k * nu;
-  P += s * k * k.transpose() - k * ph.transpose() - ph * k.transpose();
+  const auto kn = k.head<N>();
+  const auto phn = ph.head<N>();
+  P += s * kn * kn.transpose() - kn * phn.transpose() - phn * kn.transpose();
   P = 0.5 * (P + P.transpose()).eval();
   ConstrainModes(&x);
   if (c == kDeckYaw) x[0] = WrapAngle(x[0]);
 
   ch.x = x;
-  ch.P = P;
+  ch.P.topLeftCorner<N, N>() = P;
   ch.tick = measured_tick;
   ++ch.fused;
   return DeckUpdateStatus::kFused;

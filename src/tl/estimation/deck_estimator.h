@@ -145,6 +145,9 @@ class DeckEstimator {
   };
   // The channel's state and covariance at its first sample (before fusing it).
   void Initialise(DeckChannel c, long long tick, double value);
+  // Update's propagation and fusion, with the covariance at the N active states' size.
+  template <int N>
+  DeckUpdateStatus Fuse(DeckChannel c, long long measured_tick, double value);
   // After an update: each frequency into its band, adjacent modes kept apart.
   void ConstrainModes(StateVec* x) const;
   // Lost for good: consistently huge innovations, implausible amplitude or non-finite.
