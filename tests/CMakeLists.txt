@@ -3,7 +3,9 @@
 # which run whole scenarios and are labelled "closedloop", and test_figures.cpp, which
 # runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures" (as is
 # test_stats.cpp, which draws with PLplot: fontconfig's leaks fail LeakSanitizer), and
-# test_golden.cpp (outputs bit for bit against tests/golden/), labelled "golden".
+# test_golden.cpp (outputs bit for bit against tests/golden/), labelled "golden", and
+# test_envelope.cpp (the robust autopilot's shipped studies of issue 13's items 1, 3 and 5,
+# run whole against the envelope they measured), labelled "envelope".
 find_package(PNG REQUIRED)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${_tests})
@@ -15,7 +17,7 @@ foreach(src ${_tests})
   if(name MATCHES "^test_(analysis|figures|golden|closed_loop_summary_finite)")
     target_link_libraries(${name} PRIVATE tl_analysis nlohmann_json::nlohmann_json PNG::PNG)
   endif()
-  if(name MATCHES "^test_(campaign|sweep|fuzz_regressions)")
+  if(name MATCHES "^test_(campaign|sweep|fuzz_regressions|envelope)")
     target_link_libraries(${name} PRIVATE tl_campaign)
   endif()
   if(name STREQUAL "test_stats")
@@ -26,6 +28,8 @@ foreach(src ${_tests})
     set_tests_properties(${name} PROPERTIES LABELS closedloop)
   elseif(name STREQUAL "test_golden")
     set_tests_properties(${name} PROPERTIES LABELS golden)
+  elseif(name STREQUAL "test_envelope")
+    set_tests_properties(${name} PROPERTIES LABELS envelope)
   elseif(name STREQUAL "test_sweep")
     # The sweep command as a user runs it: threads, mpirun, SIGKILL and resume.
     set_tests_properties(${name} PROPERTIES LABELS campaign)
