@@ -24,7 +24,8 @@ const char* ToString(AutopilotStatus s) {
 Inputs Autopilot::ToActuators(const Vec3& abc, double dped, double tension_N) const {
   Inputs cmd{abc[0], abc[1], abc[2], dped, tension_N};
   // The cyclic whose steady flapping is the commanded one (its model's rotor), or E1's.
-  if (params_.controller.cyclic_map == CyclicMap::kStaticGain) {
+  // (With the rotor's dynamics modelled, the hover trim is the steady one.)
+  if (params_.controller.cyclic_map == CyclicMap::kStaticGain || params_.controller.hlc.robust.rotor_dynamics) {
     const Cyclic c = CyclicForFlapping(params_.controller.model, abc[0], abc[1]);
     cmd.a = c.dlon;
     cmd.b = c.dlat;
@@ -54,6 +55,12 @@ Autopilot::Autopilot(const AutopilotParams& params)
     if (params.latency_ticks < 0) throw std::invalid_argument("autopilot: latency_ticks must be >= 0");
     model_error_.emplace(params.controller.model, params.controller.hlc.robust, params.dt_s);
     current_ = {abc, 0.0, held_.tension_N};
+    if (params.controller.hlc.robust.rotor_dynamics) {
+      // The servos and the rotor at rest at the trim.
+      actuator_.emplace(params.controller.model, params.controller.hlc.robust, params.controller.limits, params.dt_s);
+      current_.servo_cmd = Vec4(trim_.a, trim_.b, trim_.dcol, trim_.dped);
+      actuator_state_ = actuator_->SteadyState(current_.servo_cmd);
+    }
     // On sensors with their ages compensated, the ring reaches back over the oldest sample
     // too (the late gyros' interval is regressed under the command that acted then).
     const bool ages = params.navigator && params.controller.hlc.robust.compensate_sensor_latency;
@@ -103,6 +110,20 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   // late sample carried to this tick (CompensateSampleAges).
   const ModelCorrection* corr = nullptr;
   const long long L = params_.latency_ticks;
+  if (actuator_) {
+    // The servos and the rotor over the tick just ended, under the commands that acted, at
+    // its mean rates (those estimated at its ends, averaged: the stabilizer bar integrates
+    // them over 0.34 s, and a rate held from the tick's start biases it by half the tick's
+    // change): that tick's record then holds the flapping and the positions that acted.
+    const Vec2 pq = out_.engaged ? Vec2(out_.heli.w_NH_H[0], out_.heli.w_NH_H[1]) : Vec2::Zero();
+    if (out_.engaged_now) pq_before_ = pq;
+    SentCommand& acted = SentSlot(in.tick - 1 - L);
+    acted.abc.head<2>() = actuator_->Step(acted.servo_cmd, 0.5 * (pq_before_ + pq), &actuator_state_);
+    acted.abc[2] = actuator_state_.servo[2];
+    acted.dped = actuator_state_.servo[3];
+    pq_change_ = pq - pq_before_;
+    pq_before_ = pq;
+  }
   const bool age_compensated = !ages_.empty() && out_.engaged;
   if (model_error_ && out_.engaged && !age_compensated) {
     const Vec3 l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
@@ -165,8 +186,30 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
       const Vec3 l_H = UnitFromAngles(flown_.cable.alpha_rad, flown_.cable.beta_rad);
       if (!llc_.Update(flown_.heli, ref, held_.dped, held_.tension_N, l_H, corr)) return AutopilotStatus::kLlcNonFinite;
       const LlcOutput& lo = llc_.output();
-      if (model_error_) current_ = {lo.abc, held_.dped, held_.tension_N};
-      out_.command = ToActuators(lo.abc, held_.dped, held_.tension_N);
+      if (actuator_) {
+        // The actuators when this command acts (through the commands in flight), the
+        // commands whose tick then ends at the LLC's flapping and collective and the HLC's
+        // pedal, and what is expected to act.
+        // The rates at each tick's middle: those of now (in flight) or predicted (acting),
+        // moved on at their last tick's change.
+        ActuatorState s = actuator_state_;
+        for (long long i = 0; i < L; ++i) {
+          (void)actuator_->Step(SentAt(in.tick - L + i).servo_cmd, pq_before_ + (i + 0.5) * pq_change_, &s);
+        }
+        const Vec2 pq = Vec2(flown_.heli.w_NH_H[0], flown_.heli.w_NH_H[1]) + 0.5 * pq_change_;
+        // The LLC asks its flapping for the tick the command acts over, that is at its
+        // middle: the tick's end is half a tick on, at the asked flapping's last change.
+        const Vec2 asked = lo.abc.head<2>();
+        if (out_.engaged_now) asked_before_ = asked;
+        const Vec4 u = actuator_->CommandFor(s, pq, asked + 0.5 * (asked - asked_before_), lo.abc[2], held_.dped);
+        asked_before_ = asked;
+        const Vec2 ab = actuator_->Step(u, pq, &s);
+        current_ = {Vec3(ab[0], ab[1], s.servo[2]), s.servo[3], held_.tension_N, u};
+        out_.command = Inputs{u[0], u[1], u[2], u[3], held_.tension_N};
+      } else {
+        if (model_error_) current_ = {lo.abc, held_.dped, held_.tension_N};
+        out_.command = ToActuators(lo.abc, held_.dped, held_.tension_N);
+      }
       out_.a_cmd_N = lo.a_cmd_N;
       out_.llc_updated = true;
     }

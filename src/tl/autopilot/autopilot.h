@@ -10,7 +10,9 @@
 // command that acted over the tick before, from a ring of what it sent) and flies the HLC
 // and LLC on its estimates predicted latency_ticks ahead (tl/control/predictor.h); on
 // sensors it first carries the late gyro and helicopter-end cable samples to the tick they
-// are used at (controller.robust.compensate_sensor_latency, docs/robust.md).
+// are used at (controller.robust.compensate_sensor_latency, docs/robust.md). With
+// controller.robust.rotor_dynamics it sends the cyclic whose tick ends at the flapping its
+// LLC asks, through its model of the servos and the flapping rotor (ActuatorModel).
 #pragma once
 
 #include <optional>
@@ -18,6 +20,7 @@
 
 #include "tl/common/measurements.h"
 #include "tl/common/types.h"
+#include "tl/control/actuator_model.h"
 #include "tl/control/controller_types.h"
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
@@ -144,6 +147,13 @@ class Autopilot {
   static long long SampleAge(long long tick, long long measured_tick, bool valid);
   void RecordSampleAges(long long tick);
   std::vector<SentCommand> sent_, in_flight_;
+  // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state
+  // at this tick's start (stepped each tick under the cyclic that acted, at the estimated
+  // rates; the ring's record of that tick then holds the flapping that acted).
+  std::optional<ActuatorModel> actuator_;
+  ActuatorState actuator_state_;
+  Vec2 asked_before_ = Vec2::Zero();  // the LLC's flapping at its update before
+  Vec2 pq_before_ = Vec2::Zero(), pq_change_ = Vec2::Zero();  // the rates [p, q] estimated now, their change over the tick
   SentCommand current_;  // the command now held (the LLC's last, or the trim)
   FlightState flown_;
   DeckState prev_deck_;     // the deck it flew on at the tick before (its jerk by difference)

@@ -708,10 +708,30 @@ void ReadController(YamlSection sec, Scenario* s) {
   rob.Boolean("compensate_sensor_latency", &r.compensate_sensor_latency,
               "robust, measured sensors: carry the gyro rates, the attitude and the helicopter-end cable angles "
               "from the tick each was measured at to now, through the model");
+  rob.Boolean("rotor_dynamics", &r.rotor_dynamics,
+              "robust: send the commands whose tick ends at the flapping, collective and pedal asked, through the "
+              "model's flapping rotor, stabilizer bar and servos, and estimate and predict with what is expected to act");
+  rob.Number("servo_tau_s", &r.servo_tau_s, Range::Closed(0.0, 10.0), "s",
+             "robust, rotor_dynamics: the servos' lag (0: none)");
+  rob.Number("servo_rate_per_s", &r.servo_rate_per_s, Range::PositiveUpTo(1e6), "1/s",
+             "robust, rotor_dynamics: the cyclic servos' rate limit (Table I units per s)");
+  rob.Number("servo_rate_dcol_per_s", &r.servo_rate_dcol_per_s, Range::PositiveUpTo(1e6), "1/s",
+             "robust, rotor_dynamics: the collective servo's rate limit (Table I units per s)");
+  rob.Number("servo_rate_dped_per_s", &r.servo_rate_dped_per_s, Range::PositiveUpTo(1e6), "1/s",
+             "robust, rotor_dynamics: the pedal servo's rate limit (Table I units per s)");
+  rob.Number("cyclic_max", &r.cyclic_max, Range::PositiveUpTo(1e6), "1",
+             "robust, rotor_dynamics: the cyclic servos' travel, +-cyclic_max (Table I units)");
+  if (!r.rotor_dynamics) {
+    for (const char* k : {"servo_tau_s", "servo_rate_per_s", "servo_rate_dcol_per_s", "servo_rate_dped_per_s",
+                          "cyclic_max"}) {
+      if (rob.Has(k)) rob.Warn(k, "has no effect: controller.robust.rotor_dynamics is false");
+    }
+  }
   if (c.hlc.formulation != HlcFormulation::kRobust) {
     for (const char* k : {"memory_s", "max_gain_error", "max_force_offset_mps2", "max_moment_offset_radps2",
                           "prior_gain_sigma", "prior_offset_sigma", "noise_sigma", "warmup_s",
-                          "compensate_latency", "compensate_sensor_latency"}) {
+                          "compensate_latency", "compensate_sensor_latency", "rotor_dynamics", "servo_tau_s",
+                          "servo_rate_per_s", "servo_rate_dcol_per_s", "servo_rate_dped_per_s", "cyclic_max"}) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
     }
   }

@@ -72,6 +72,10 @@ struct ModelCorrection {
 struct SentCommand {
   Vec3 abc = Vec3::Zero();
   double dped = 0.0, tension_N = 0.0;
+  // With controller.robust.rotor_dynamics: the commands sent to the servos [dlon, dlat,
+  // dcol, dped] (Table I units); abc and dped then hold what is expected to act (the mean
+  // flapping, the servos' positions; ActuatorModel).
+  Eigen::Vector4d servo_cmd = Eigen::Vector4d::Zero();
 };
 
 // The robust formulation's model-error estimator (controller.robust): recursive least squares
@@ -95,6 +99,19 @@ struct RobustParams {
   // nominal model (its change of the rates and the attitude over each tick since, one RK4
   // step a tick) and the change of the cable's geometric direction (docs/robust.md).
   bool compensate_sensor_latency = true;
+  // The rotor and the servos (tl/control/actuator_model.h): with rotor_dynamics the
+  // commands sent are those whose tick ends at what the LLC and HLC asked, through the
+  // model's flapping rotor and stabilizer bar and four servos of lag servo_tau_s (s), rates
+  // servo_rate_per_s (cyclic), servo_rate_dcol_per_s, servo_rate_dped_per_s (Table I units
+  // per s) and travel +-cyclic_max (cyclic) and the limits' (collective, pedal); what is
+  // expected to act is what the estimator and the prediction see. Off: the static gain map
+  // (controller.cyclic_map). The defaults are the truth plant's servos' (docs/truth-plant.md).
+  bool rotor_dynamics = false;
+  double servo_tau_s = 0.027;
+  double servo_rate_per_s = 100.0 / 3.0;
+  double servo_rate_dcol_per_s = 20.0;
+  double servo_rate_dped_per_s = 100.0 / 9.0;
+  double cyclic_max = 2.5;
 };
 
 // x/y hold: an outer loop that trades a bounded attitude offset from the deck for
