@@ -169,8 +169,11 @@ TEST(ActuatorModel, WithItTheRobustAutopilotHoldsTheDeckOnTheFlappingRotor) {
   // servos (truth). Measured 2026-12-17: 0.20 deg with the model, 24 deg without (the
   // model-error estimator, fed the flapping asked rather than the flapping that acted,
   // misidentifies the rotor); today's autopilot, 5.1 deg.
-  EXPECT_LT(WorstAttitudeDeg({"controller.robust.rotor_dynamics=true"}), 0.5);
-  EXPECT_GT(WorstAttitudeDeg({}), 5.0);
+  // (The model is the default on a flapping rotor, as controller.cyclic_map's static gain.)
+  const double with = WorstAttitudeDeg({});
+  EXPECT_EQ(with, WorstAttitudeDeg({"controller.robust.rotor_dynamics=true"}));
+  EXPECT_LT(with, 0.5);
+  EXPECT_GT(WorstAttitudeDeg({"controller.robust.rotor_dynamics=false"}), 5.0);
   // On sensors, with 20 ms of loop latency: 0.58 deg.
   EXPECT_LT(WorstAttitudeDeg({"controller.robust.rotor_dynamics=true", "sensing.mode=measured",
                               "controller.latency_s=0.02"}),

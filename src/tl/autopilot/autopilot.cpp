@@ -25,7 +25,9 @@ Inputs Autopilot::ToActuators(const Vec3& abc, double dped, double tension_N) co
   Inputs cmd{abc[0], abc[1], abc[2], dped, tension_N};
   // The cyclic whose steady flapping is the commanded one (its model's rotor), or E1's.
   // (With the rotor's dynamics modelled, the hover trim is the steady one.)
-  if (params_.controller.cyclic_map == CyclicMap::kStaticGain || params_.controller.hlc.robust.rotor_dynamics) {
+  const ControllerParams& ctl = params_.controller;
+  const bool rotor_modelled = ctl.hlc.formulation == HlcFormulation::kRobust && ctl.hlc.robust.rotor_dynamics;
+  if (ctl.cyclic_map == CyclicMap::kStaticGain || rotor_modelled) {
     const Cyclic c = CyclicForFlapping(params_.controller.model, abc[0], abc[1]);
     cmd.a = c.dlon;
     cmd.b = c.dlat;

@@ -708,9 +708,11 @@ void ReadController(YamlSection sec, Scenario* s) {
   rob.Boolean("compensate_sensor_latency", &r.compensate_sensor_latency,
               "robust, measured sensors: carry the gyro rates, the attitude and the helicopter-end cable angles "
               "from the tick each was measured at to now, through the model");
+  r.rotor_dynamics = s->plant.rotor == RotorModel::kFlapping;
   rob.Boolean("rotor_dynamics", &r.rotor_dynamics,
               "robust: send the commands whose tick ends at the flapping, collective and pedal asked, through the "
-              "model's flapping rotor, stabilizer bar and servos, and estimate and predict with what is expected to act");
+              "model's flapping rotor, stabilizer bar and servos, and estimate and predict with what is expected to act "
+              "(default: true when plant.rotor is flapping)");
   rob.Number("servo_tau_s", &r.servo_tau_s, Range::Closed(0.0, 10.0), "s",
              "robust, rotor_dynamics: the servos' lag (0: none)");
   rob.Number("servo_rate_per_s", &r.servo_rate_per_s, Range::PositiveUpTo(1e6), "1/s",
