@@ -139,6 +139,12 @@ BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_latency_20ms, "paper-robust", 
 BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_measured_robust, "paper-measured", "controller.hlc=robust")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The robust formulation on the flapping rotor through servos, its rotor and servos modelled
+// (controller.robust.rotor_dynamics, the default there), against paper-flapping's own
+// transient-aware one (BM_Run20sNoOutput/paper_flapping).
+BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_flapping_robust, "paper-flapping", "controller.hlc=robust")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The spectral deck's making, as the loader does for sea-state-4 (200 components drawn,
 // their RAOs, the knots over its 300 s): against BM_Run20sNoOutput/sea_state_4.
