@@ -191,9 +191,8 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
       if (actuator_) {
         // The actuators when this command acts (through the commands in flight), the
         // commands whose tick then ends at the LLC's flapping and collective and the HLC's
-        // pedal, and what is expected to act.
-        // The rates at each tick's middle: those of now (in flight) or predicted (acting),
-        // moved on at their last tick's change.
+        // pedal, and what is expected to act. The rates at each tick's middle: those of
+        // now (in flight) or predicted (acting), moved on at their last tick's change.
         ActuatorState s = actuator_state_;
         for (long long i = 0; i < L; ++i) {
           (void)actuator_->Step(SentAt(in.tick - L + i).servo_cmd, pq_before_ + (i + 0.5) * pq_change_, &s);

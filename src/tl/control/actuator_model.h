@@ -18,7 +18,7 @@
 // Its parameters are the autopilot's own (controller.model's rotor; controller.robust's
 // servo_tau_s, servo_rate_per_s, servo_rate_dcol_per_s, servo_rate_dped_per_s and
 // cyclic_max; controller.limits' collective and pedal travel); it never includes the plant.
-// Step and CyclicFor allocate nothing and never throw; the constructor validates and throws.
+// Step and CommandFor allocate nothing and never throw; the constructor validates and throws.
 #pragma once
 
 #include "tl/control/controller_types.h"
