@@ -188,7 +188,7 @@ void BM_RunPaperRealNoOutput(benchmark::State& st) {
 BENCHMARK(BM_RunPaperRealNoOutput)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The truth plant's integrators on the rope's built-ins as they run (docs/truth-plant.md,
-// "Speed and step"; paper-real stops when it loses the deck, at about 2.2 s):
+// "Speed and step"; paper-real seed 1 runs its 120 s since the navigator's slack gate):
 // Arg(0) > 0, RK4 at that many sub-steps a tick; Arg(0) < 0, Dormand-Prince 5(4) in steps
 // of at most 10 ms at sim.plant_tolerance = 10^Arg(0). Unlike the runs above, a run that
 // stops (diverged) counts, over the time it simulated.

@@ -41,9 +41,10 @@ tl::AutopilotParams ParamsOf(const tl::Scenario& s) {
 using tl::testing::TruthInput;
 
 // The sensors' truth for a truth-mode input at state x: the helicopter, both ends of the
-// cable, the ship's heading.
+// cable, the ship's heading, and the tether taut (at the paper's preferred 50 N).
 tl::SensorTruth SensorTruthOf(const tl::AutopilotInput& in, const tl::StateVec& x) {
   tl::SensorTruth t;
+  t.tension_N = 50.0;
   t.p_NH_N = in.heli.p_NH_N;
   t.v_NH_N = in.heli.v_NH_N;
   t.euler_rad = in.heli.euler_rad;

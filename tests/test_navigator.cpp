@@ -45,11 +45,12 @@ Flight FlightAt(double t) {
 }
 
 // What the sensors measure of that flight over the deck: the helicopter, both ends of the
-// cable, the ship's heading.
+// cable, the ship's heading, and the tether taut at the preferred tension.
 tl::SensorTruth TruthOf(const tl::Scenario& s, const Flight& f, const tl::DeckState& deck) {
   const tl::Mat3 R = tl::RotationFromEuler(f.euler);
   const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, f.p, R, deck.p_NS_N);
-  tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2]};
+  tl::SensorTruth truth{f.p, f.v, f.euler, f.w, cable.length_m, 0.0, 0.0, 0.0, 0.0, deck.euler_rad[2],
+                        s.controller.hlc.tension_pref_N};
   tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
   tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad, &truth.beta_s_rad);
   return truth;
@@ -241,3 +242,48 @@ TEST(Navigator, ParametersAreValidated) {
 }
 
 }  // namespace
+
+// A slack tether: the winch's encoder reads the rope paid out, longer than the distance, and
+// a slack rope's ends do not point at each other. While the load cell reads it slack
+// (below estimation.slack_tension_N), E14 and E15 solve nothing from it, so the deck is not
+// placed that much farther down (which, flown on, pulls the helicopter after it: the
+// measured paper-real loss, docs/robust.md item 7); taut again, they solve as before.
+TEST(Navigator, ASlackTethersSamplesAreNotSolved) {
+  const tl::Scenario s = tl::LoadScenario("paper-measured", {"sensing.ideal=true"});
+  const auto fly = [&](double slack_tension_N) {
+    tl::NavigatorParams np = s.sensing.navigator;
+    np.slack_tension_N = slack_tension_N;
+    tl::SensorSuiteState sensors;
+    sensors.Seed(s.seed);
+    tl::Navigator nav(np);
+    tl::SensorFrame frame;
+    double worst_anchor_m = 0.0;
+    for (long long k = 0; k <= 500; ++k) {
+      const double t = static_cast<double>(k) * s.sim.dt_s;
+      const Flight f = FlightAt(t);
+      const tl::DeckState deck = tl::DeckAt(s.ship, t);
+      tl::SensorTruth truth = TruthOf(s, f, deck);
+      // From 4 s to 6 s the tether is slack: 0.3 m more rope paid out than the distance.
+      const bool slack = t >= 4.0 && t < 6.0;
+      if (slack) {
+        truth.cable_length_m += 0.3;
+        truth.tension_N = 0.0;
+      }
+      (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, truth, &frame);
+      (void)nav.Step(k, frame, f.a, 0.0);
+      const tl::NavigatorOutput& o = nav.output();
+      if (t >= 3.0 && o.deck_pos_fresh) worst_anchor_m = std::max(worst_anchor_m, (o.deck_pos_meas_N - deck.p_NS_N).norm());
+    }
+    return std::pair(worst_anchor_m, nav.counters().slack_samples);
+  };
+  const auto [gated_m, gated_count] = fly(1.0);
+  const auto [off_m, off_count] = fly(0.0);
+  // Gated: the anchors E14 solves stay exact (the ideal sensors), and the 2 s of slack
+  // samples are counted (100 Hz helicopter-end angles, 50 Hz deck-end: 300 at most).
+  EXPECT_LT(gated_m, 1e-9);
+  EXPECT_GT(gated_count, 150);
+  EXPECT_LE(gated_count, 300);
+  // Off: E14 takes the paid-out length for the distance, 0.3 m off.
+  EXPECT_NEAR(off_m, 0.3, 0.01);
+  EXPECT_EQ(off_count, 0);
+}

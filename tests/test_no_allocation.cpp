@@ -61,7 +61,7 @@ TEST(NoAllocation, SensorSuiteAndNavigator) {
     const tl::DeckState deck = tl::DeckAt(s.ship, static_cast<double>(k) * s.sim.dt_s);
     const tl::CableGeometry cable = tl::ComputeCable(s.plant.heli, tl::PosN(x), R, deck.p_NS_N);
     tl::SensorTruth truth{tl::PosN(x), tl::Vec3::Zero(), tl::Euler(x), tl::Vec3::Zero(), cable.length_m,
-                          0.0, 0.0, 0.0, 0.0, 0.0};
+                          0.0, 0.0, 0.0, 0.0, 0.0, 50.0};  // the tether taut
     tl::AnglesFromUnit(cable.l_H, &truth.alpha_rad, &truth.beta_rad);
     tl::DeckEndAngles(tl::RotationFromEuler(deck.euler_rad), R * cable.l_H, &truth.alpha_s_rad,
                       &truth.beta_s_rad);

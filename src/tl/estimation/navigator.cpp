@@ -16,6 +16,7 @@ void NavigatorParams::Validate() const {
   if (!(std::isfinite(tick_s) && tick_s > 0.0)) bad("tick_s", "must be finite and > 0");
   if (!r_HC_H.allFinite()) bad("r_HC_H", "must be finite");
   if (!(degenerate_tol >= 0.0 && degenerate_tol < 1.0)) bad("degenerate_tol", "must be in [0, 1)");
+  if (!(slack_tension_N >= 0.0 && std::isfinite(slack_tension_N))) bad("slack_tension_N", "must be finite and >= 0");
   if (!(std::isfinite(rel_meas_sigma_m) && rel_meas_sigma_m > 0.0)) bad("rel_meas_sigma_m", "must be finite and > 0");
   if (!(std::isfinite(rel_accel_psd) && rel_accel_psd > 0.0)) bad("rel_accel_psd", "must be finite and > 0");
   if (!(rel_max_age_s > 0.0)) bad("rel_max_age_s", "must be > 0");
@@ -104,6 +105,7 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
   snap.alpha_rad = f.cable_angles_heli.value[0];
   snap.beta_rad = f.cable_angles_heli.value[1];
   snap.length_m = f.cable_length.value[0];
+  snap.slack = params_.slack_tension_N > 0.0 && f.cable_tension.valid && f.cable_tension.value[0] < params_.slack_tension_N;
   snap.angles_here = snap.length_here = snap.deck_here = false;
   out_.cable = {snap.alpha_rad, snap.beta_rad, snap.length_m};
   // Each fresh cable sample also goes to the tick it was measured at.
@@ -120,6 +122,7 @@ bool Navigator::Step(long long tick, const SensorFrame& f, const Vec3& a_cmd_N, 
     if (Snapshot* m = At(f.cable_length.measured_tick)) {
       m->length_here = true;
       m->length_here_m = f.cable_length.value[0];
+      m->length_here_slack = snap.slack;
     }
   }
   if (f.cable_angles_deck.fresh) {
@@ -222,12 +225,15 @@ bool Navigator::AnglesAt(long long m, long long now, double* alpha, double* beta
   return true;
 }
 
-bool Navigator::LengthAt(long long m, long long now, double* length, bool* ready) const {
+bool Navigator::LengthAt(long long m, long long now, double* length, bool* ready, bool* slack) const {
   const Snapshot* p = nullptr;
   bool held = false;
   if (!SampleOf(m, now, length_late_, &Snapshot::length_here, false, &p, &held)) return false;
   *ready = p != nullptr;
-  if (p != nullptr) *length = held ? p->length_m : p->length_here_m;
+  if (p != nullptr) {
+    *length = held ? p->length_m : p->length_here_m;
+    *slack = held ? p->slack : p->length_here_slack;
+  }
   return true;
 }
 
@@ -246,10 +252,14 @@ void Navigator::SolveE14(long long now) {
   while (const Snapshot* s = PendingFront(&e14_pending_)) {
     const long long m = s->tick;
     double alpha = 0.0, beta = 0.0, length = 0.0;
-    bool angles_ready = false, length_ready = false;
-    if (!AnglesAt(m, now, &alpha, &beta, &angles_ready) || !LengthAt(m, now, &length, &length_ready)) return;
+    bool angles_ready = false, length_ready = false, slack = false;
+    if (!AnglesAt(m, now, &alpha, &beta, &angles_ready) || !LengthAt(m, now, &length, &length_ready, &slack)) return;
     e14_pending_.Pop();
     if (!s->heli_valid || !angles_ready || !length_ready) continue;
+    if (slack) {
+      ++counters_.slack_samples;  // the rope paid out, not the distance: no anchor from it
+      continue;
+    }
     const Vec3 p = DeckPositionFromTether(s->p_NH_N, s->R_NH, params_.r_HC_H, length, alpha, beta);
     for (int i = 0; i < 3; ++i) Count(deck_.Update(static_cast<DeckChannel>(kDeckX + i), s->tick, p[i]));
     out_.deck_pos_meas_N = p;
@@ -268,6 +278,10 @@ void Navigator::SolveE15(long long now, const SensorFrame& f) {
     if (!AnglesAt(m, now, &alpha, &beta, &ready)) return;
     e15_pending_.Pop();
     if (!s->heli_valid || !s->cable_valid || !s->deck_here || !ready) continue;
+    if (s->slack) {
+      ++counters_.slack_samples;  // a slack tether's ends do not point at each other
+      continue;
+    }
     const DeckTiltResult r = DeckTiltFromTether(s->R_NH, alpha, beta, s->alpha_s_here_rad, s->beta_s_here_rad,
                                                 f.ship_heading.value[0], roll_prev_rad_, pitch_prev_rad_,
                                                 params_.degenerate_tol);

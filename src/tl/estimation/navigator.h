@@ -27,6 +27,12 @@ struct NavigatorParams {
   // E15 samples with conditioning <= this are counted as degenerate and not fused
   // [decision: 0.05, the cable within about 3 deg of a direction that hides an angle].
   double degenerate_tol = 0.05;
+  // E14 does not use a cable length sample taken while the winch's load cell read below
+  // this (N; 0: off): a slack tether is shorter than the rope paid out, which the length
+  // sensor reads, and the anchor placed that much farther down pulls the helicopter after
+  // it [decision: 1 N, twice the load cell's default noise, a tenth of the least tension
+  // commanded]. The load cell's latest sample at the length sample's arrival decides.
+  double slack_tension_N = 1.0;
   // The relative state from the tether (deck anchor minus helicopter CoM, N axes): the
   // cable gives r = R_NH (r_HC + l l_hat) to millimetres with no GNSS in it, so a Kalman
   // filter per axis on [r, r_dot] with the input a_deck - a_cmd (the deck filter's
@@ -66,6 +72,7 @@ struct NavigatorCounters {
   long long tilt_inconsistent = 0;  // E15 samples with no real solution
   long long deck_rejected = 0;      // deck samples the filter's gate rejected (its own count)
   long long missing_history = 0;    // late samples whose tick's helicopter estimate was gone
+  long long slack_samples = 0;      // E14 and E15 samples not solved: taken on a slack tether
   // What the two filters refused, by the status they returned (none is dropped silently):
   long long stale = 0;              // samples kStale (HeliEstimator or DeckEstimator): ignored
   long long nonfinite = 0;          // samples or inputs kNonFinite: ignored (a held value used)
@@ -101,11 +108,13 @@ class Navigator {
     Mat3 R_NH = Mat3::Identity();
     bool cable_valid = false;
     double alpha_rad = 0.0, beta_rad = 0.0, length_m = 0.0;  // the cable sample held at this tick
+    bool slack = false;  // the load cell read the tether slack at this tick (slack_tension_N)
     // The samples measured at this tick, once they arrive (later, by each sensor's latency):
     // E14 pairs the helicopter-end angles with the length, E15 with the deck-end angles,
     // all of one tick.
     bool angles_here = false, length_here = false, deck_here = false;
     double alpha_here_rad = 0.0, beta_here_rad = 0.0, length_here_m = 0.0;
+    bool length_here_slack = false;  // the tether was slack when that length sample arrived
     double alpha_s_here_rad = 0.0, beta_s_here_rad = 0.0;
   };
   // The ticks whose E14 (helicopter-end angles arrived) or E15 (deck-end angles arrived)
@@ -130,7 +139,7 @@ class Navigator {
   // m + its lateness), the latest measured before m. Returns false while it may still come;
   // *ready false with true: none usable (the stream was not valid at m).
   bool AnglesAt(long long m, long long now, double* alpha, double* beta, bool* ready) const;
-  bool LengthAt(long long m, long long now, double* length, bool* ready) const;
+  bool LengthAt(long long m, long long now, double* length, bool* ready, bool* slack) const;
   // Which snapshot holds that sample of the stream flagged by `here`: *from (null: none
   // usable; need_valid: the cable must have been valid at m), *held when it is m's held
   // value rather than one measured then. False while it may still come.

@@ -58,6 +58,7 @@ struct EstimationMetrics {
   // (NavigatorCounters; SensorStatus::kNonFiniteTruth ticks): counted, never dropped.
   long long stale = 0, nonfinite = 0, singular_pitch = 0, missing_history = 0;
   long long sensor_nonfinite_truth = 0;
+  long long slack_samples = 0;  // E14 and E15 samples not solved: taken on a slack tether
 };
 
 // The true deck's motion over the run, per degree of freedom (DeckDof order: surge, sway,

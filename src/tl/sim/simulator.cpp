@@ -80,6 +80,7 @@ void RecordEstimation(const Scenario& s, const Navigator& nav, const Sensing& sn
   m->nonfinite += c.nonfinite - p.nonfinite;
   m->singular_pitch += c.singular_pitch - p.singular_pitch;
   m->missing_history += c.missing_history - p.missing_history;
+  m->slack_samples += c.slack_samples - p.slack_samples;
   if (!o.ready) {
     ++m->not_ready_ticks;
     return;
@@ -668,6 +669,7 @@ nlohmann::json EstimationJson(const EstimationMetrics& e) {
   j["nonfinite_samples"] = e.nonfinite;
   j["heli_singular_pitch_ticks"] = e.singular_pitch;
   j["missing_history"] = e.missing_history;
+  j["slack_tether_samples"] = e.slack_samples;
   j["sensor_nonfinite_truth"] = e.sensor_nonfinite_truth;
   return j;
 }
