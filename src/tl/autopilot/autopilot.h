@@ -11,8 +11,9 @@
 // and LLC on its estimates predicted latency_ticks ahead (tl/control/predictor.h); on
 // sensors it first carries the late gyro and helicopter-end cable samples to the tick they
 // are used at (controller.robust.compensate_sensor_latency, docs/robust.md). With
-// controller.robust.rotor_dynamics it sends the cyclic whose tick ends at the flapping its
-// LLC asks, through its model of the servos and the flapping rotor (ActuatorModel).
+// controller.robust.rotor_dynamics it sends the commands whose tick ends at the flapping,
+// collective and pedal asked, through its model of the servos and the flapping rotor
+// (ActuatorModel).
 #pragma once
 
 #include <optional>
@@ -148,8 +149,8 @@ class Autopilot {
   void RecordSampleAges(long long tick);
   std::vector<SentCommand> sent_, in_flight_;
   // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state
-  // at this tick's start (stepped each tick under the cyclic that acted, at the estimated
-  // rates; the ring's record of that tick then holds the flapping that acted).
+  // at this tick's start (stepped each tick under the commands that acted, at the estimated
+  // rates; the ring's record of that tick then holds the flapping and positions that acted).
   std::optional<ActuatorModel> actuator_;
   ActuatorState actuator_state_;
   Vec2 asked_before_ = Vec2::Zero();  // the LLC's flapping at its update before

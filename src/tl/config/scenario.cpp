@@ -228,8 +228,8 @@ void ReadSensing(YamlSection sec, YamlSection est, const YamlSection& sim, Scena
   est.Number("degenerate_tol", &n.degenerate_tol, Range::Closed(0.0, 0.99), "1",
              "E15 samples whose conditioning is at or below it are counted as degenerate and not used [decision]");
   est.Number("slack_tension_N", &n.slack_tension_N, Range::NonNegative(), "N",
-             "E14 does not use a cable length taken while the load cell reads below it: a slack tether is shorter "
-             "than the rope paid out (0: off) [decision]");
+             "E14 and E15 solve nothing from a tether sample taken while the load cell reads below it: a slack "
+             "tether is shorter than the rope paid out, and its ends do not point at each other (0: off) [decision]");
   YamlSection h = est.Child("heli");
   h.Number("attitude_tau_s", &n.heli.attitude_tau_s, Range::PositiveUpTo(kMaxPeriodS), "s",
            "the helicopter filter's complementary-filter time constant (>= sim.dt_s)");

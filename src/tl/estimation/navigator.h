@@ -27,11 +27,12 @@ struct NavigatorParams {
   // E15 samples with conditioning <= this are counted as degenerate and not fused
   // [decision: 0.05, the cable within about 3 deg of a direction that hides an angle].
   double degenerate_tol = 0.05;
-  // E14 does not use a cable length sample taken while the winch's load cell read below
-  // this (N; 0: off): a slack tether is shorter than the rope paid out, which the length
-  // sensor reads, and the anchor placed that much farther down pulls the helicopter after
-  // it [decision: 1 N, twice the load cell's default noise, a tenth of the least tension
-  // commanded]. The load cell's latest sample at the length sample's arrival decides.
+  // E14 and E15 solve nothing from a tether sample taken while the winch's load cell read
+  // below this (N; 0: off): a slack tether is shorter than the rope paid out, which the
+  // length sensor reads (the anchor placed that much farther down pulls the helicopter after
+  // it), and its two ends do not point at each other [decision: 1 N, twice the load cell's
+  // default noise, a tenth of the least tension commanded]. The load cell's latest sample
+  // at the length sample's arrival (E14) or at the tick it was measured (E15) decides.
   double slack_tension_N = 1.0;
   // The relative state from the tether (deck anchor minus helicopter CoM, N axes): the
   // cable gives r = R_NH (r_HC + l l_hat) to millimetres with no GNSS in it, so a Kalman
