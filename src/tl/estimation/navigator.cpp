@@ -332,11 +332,7 @@ void Navigator::RelativeStep(long long tick, const Vec3& a_cmd_N, const Vec3* r_
     if (!std::isfinite((*r_meas_N)[i])) return;
   }
   for (int i = 0; i < 3; ++i) {
-    if (late_s == 0.0) {
-      rel_[i].FusePosition((*r_meas_N)[i], R);
-    } else {
-      rel_[i].FuseDelayedPosition((*r_meas_N)[i] - 0.5 * late_s * late_s * u[i], late_s, R);
-    }
+    rel_[i].FuseDelayedPosition((*r_meas_N)[i] - 0.5 * late_s * late_s * u[i], late_s, R);
   }
   rel_last_fix_tick_ = meas_tick;
 }

@@ -32,10 +32,11 @@ struct PosVelFilter {
     Ppv -= k0 * Ppv;
     Ppp -= k0 * Ppp;
   }
-  // Scalar update with a position sample z measured late_s before now (s, > 0), of variance
+  // Scalar update with a position sample z measured late_s before now (s, >= 0), of variance
   // r2, the acceleration over the delay accounted for by the caller: z = p - late_s v, so
   // H = [1 -late_s] (the sample is not moved by the velocity estimate, whose error it
-  // would then carry without the covariance knowing).
+  // would then carry without the covariance knowing). At late_s = 0 it is FusePosition to
+  // the bit.
   void FuseDelayedPosition(double z, double late_s, double r2) {
     const double h0 = Ppp - late_s * Ppv, h1 = Ppv - late_s * Pvv;  // P H^T
     const double S = h0 - late_s * h1 + r2;
