@@ -4,6 +4,7 @@
 // robust autopilot holds the deck on the flapping rotor, where without it it does not.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -161,7 +162,7 @@ double WorstAttitudeDeg(const std::vector<std::string>& sets) {
   all.insert(all.end(), sets.begin(), sets.end());
   const RunResult r = Simulate(LoadScenario("paper-flapping", all), nullptr);
   EXPECT_TRUE(r.ok) << r.reason;
-  return r.settled.max_abs_att_err_rad.maxCoeff() * 180.0 / M_PI;
+  return r.settled.max_abs_att_err_rad.maxCoeff() * 180.0 / std::numbers::pi;
 }
 
 TEST(ActuatorModel, WithItTheRobustAutopilotHoldsTheDeckOnTheFlappingRotor) {

@@ -726,17 +726,22 @@ void ReadController(YamlSection sec, Scenario* s) {
              "robust, rotor_dynamics: the pedal servo's rate limit (Table I units per s)");
   rob.Number("cyclic_max", &r.cyclic_max, Range::PositiveUpTo(1e6), "1",
              "robust, rotor_dynamics: the cyclic servos' travel, +-cyclic_max (Table I units)");
+  // The servo model's keys act only with rotor_dynamics, and every robust key only on the
+  // robust formulation.
+  const std::array<const char*, 5> servo_keys = {"servo_tau_s", "servo_rate_per_s", "servo_rate_dcol_per_s",
+                                                 "servo_rate_dped_per_s", "cyclic_max"};
   if (!r.rotor_dynamics) {
-    for (const char* k : {"servo_tau_s", "servo_rate_per_s", "servo_rate_dcol_per_s", "servo_rate_dped_per_s",
-                          "cyclic_max"}) {
+    for (const char* k : servo_keys) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.robust.rotor_dynamics is false");
     }
   }
   if (c.hlc.formulation != HlcFormulation::kRobust) {
     for (const char* k : {"memory_s", "max_gain_error", "max_force_offset_mps2", "max_moment_offset_radps2",
                           "prior_gain_sigma", "prior_offset_sigma", "noise_sigma", "warmup_s",
-                          "compensate_latency", "compensate_sensor_latency", "rotor_dynamics", "servo_tau_s",
-                          "servo_rate_per_s", "servo_rate_dcol_per_s", "servo_rate_dped_per_s", "cyclic_max"}) {
+                          "compensate_latency", "compensate_sensor_latency", "rotor_dynamics"}) {
+      if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
+    }
+    for (const char* k : servo_keys) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
     }
   }
