@@ -30,10 +30,7 @@ namespace fs = std::filesystem;
 namespace {
 
 tl::AutopilotParams ParamsOf(const tl::Scenario& s) {
-  tl::AutopilotParams p;
-  p.controller = s.controller;
-  p.hlc_every = s.hlc_every;
-  p.llc_every = s.llc_every;
+  tl::AutopilotParams p = tl::AutopilotParamsOf(s);
   if (s.sensing.mode == tl::SensingMode::kMeasured) p.navigator = s.sensing.navigator;
   return p;
 }
@@ -96,15 +93,21 @@ TEST(Autopilot, IncludesNothingOfThePlantShipSimOrLoader) {
 }
 
 TEST(Autopilot, StepsWithoutAllocating) {
-  for (const char* name : {"paper", "paper-measured", "paper-robust"}) {
-    const tl::Scenario s = tl::LoadScenario(name);
+  // The tension plan (controller.robust.tension_plan) in truth mode (its own deck
+  // estimator) and on sensors (the navigator's), with 40 ms of latency.
+  const std::vector<std::string> plan = {"controller.hlc=robust", "controller.robust.tension_plan.enabled=true",
+                                         "controller.latency_s=0.04"};
+  for (const auto& [name, sets] : std::vector<std::pair<const char*, std::vector<std::string>>>{
+           {"paper", {}}, {"paper-measured", {}}, {"paper-robust", {}}, {"paper-robust", plan},
+           {"paper-measured", plan}}) {
+    const tl::Scenario s = tl::LoadScenario(name, sets);
     tl::Autopilot ap(ParamsOf(s));
     tl::SensorSuiteState sensors;
     sensors.Seed(s.seed);
     tl::SensorFrame frame;
     tl::StateVec x = tl::InitialState(s);
     long long allocations = 0, not_ok = 0;
-    for (long long k = 0; k < 300; ++k) {
+    for (long long k = 0; k < 400; ++k) {
       tl::AutopilotInput in = TruthInput(s, x, k);
       if (ap.measured()) {
         (void)tl::StepSensorSuite(s.sensing.sensors, &sensors, k, SensorTruthOf(in, x), &frame);
@@ -118,6 +121,9 @@ TEST(Autopilot, StepsWithoutAllocating) {
     EXPECT_EQ(allocations, 0) << name;
     EXPECT_EQ(not_ok, 0) << name;
     EXPECT_TRUE(ap.output().engaged) << name;
+    EXPECT_EQ(ap.tension_planner() != nullptr && ap.tension_planner()->planned(),
+              s.controller.hlc.robust.tension_plan.enabled)
+        << name;
   }
 }
 

@@ -45,9 +45,12 @@ TEST(ModelError, ConvergesOnAKnownConstantDisturbanceAndTheAttitudeHolds) {
   // Over a level static deck, 1 m/s of wind along N's x that the autopilot's model does not
   // know is, at hover (body ~ N), a constant residual of the speed derivatives: in pitch
   // -Mu * 1 = -1.3 rad/s^2, in roll -Lu * 1 = -0.023 rad/s^2, along x -Xu * 1 = +0.06 m/s^2.
+  // At the tension preferred (the tension plan off: steering x back against the wind it
+  // swings the tension, and the yaw offset then settles 0.020 rad/s^2 off, outside the 1%).
   const tl::Vec3 wind(1.0, 0.0, 0.0);
   const tl::Scenario robust =
-      tl::LoadScenario("paper-robust", {"ship.kind=static", "sim.duration_s=30", "controller.xy_hold.max_offset_deg=0"});
+      tl::LoadScenario("paper-robust", {"ship.kind=static", "sim.duration_s=30", "controller.xy_hold.max_offset_deg=0",
+                                        "controller.robust.tension_plan.enabled=false"});
   tl::Autopilot ap(tl::AutopilotParamsOf(robust));
   const double worst_robust = Fly(robust, wind, &ap, 10.0);
   const tl::HelicopterParams& m = robust.plant.heli;

@@ -16,7 +16,7 @@ add_library(tl_plant plant/plant.cpp plant/servos.cpp plant/winch.cpp)
 target_link_libraries(tl_plant PUBLIC tl_model tl_ship tl_environment)
 
 add_library(tl_control control/llc.cpp control/hlc.cpp control/model_error.cpp control/predictor.cpp
-            control/actuator_model.cpp)
+            control/actuator_model.cpp control/tension_planner.cpp)
 target_link_libraries(tl_control PUBLIC tl_model)
 
 # Sensing (issue 4): the sensor models, and the autopilot's estimation, which sees

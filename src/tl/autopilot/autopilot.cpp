@@ -1,5 +1,6 @@
 #include "tl/autopilot/autopilot.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,12 @@ Autopilot::Autopilot(const AutopilotParams& params)
     if (params.latency_ticks < 0) throw std::invalid_argument("autopilot: latency_ticks must be >= 0");
     model_error_.emplace(params.controller.model, params.controller.hlc.robust, params.dt_s);
     current_ = {abc, 0.0, held_.tension_N};
+    const TensionPlanParams& tp = params.controller.hlc.robust.tension_plan;
+    if (tp.enabled) {
+      planner_.emplace(params.controller, params.dt_s);
+      replan_ticks_ = std::max(1LL, std::llround(tp.replan_s / params.dt_s));
+      if (!params.navigator) plan_deck_.emplace(params.plan_deck);
+    }
     if (params.controller.hlc.robust.rotor_dynamics) {
       // The servos and the rotor at rest at the trim.
       actuator_.emplace(params.controller.model, params.controller.hlc.robust, params.controller.limits, params.dt_s);
@@ -105,6 +112,13 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   if (out_.engaged_now) {
     out_.engaged = true;
     hlc_.Reset(out_.heli, out_.deck);
+  }
+  // Truth mode's tension plan: the true deck into its deck estimator.
+  if (plan_deck_) {
+    for (int c = 0; c < 3; ++c) {
+      (void)plan_deck_->Update(static_cast<DeckChannel>(kDeckX + c), in.tick, in.deck.p_NS_N[c]);
+      (void)plan_deck_->Update(static_cast<DeckChannel>(kDeckRoll + c), in.tick, in.deck.euler_rad[c]);
+    }
   }
 
   // The robust formulation: the interval just ended, under the command that acted over it
@@ -172,7 +186,23 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   if (out_.engaged) {
     // The HLC's solve, due every hlc_every ticks and at once on engaging.
     if (in.tick % params_.hlc_every == 0 || out_.engaged_now) {
-      if (!hlc_.Update(flown_.heli, flown_.deck, flown_.cable, corr)) {
+      // The tension plan: replanned every replan_ticks_ (from the tick the command acts),
+      // its tension preferred.
+      TensionPreference plan;
+      const TensionPreference* prefer = nullptr;
+      if (planner_) {
+        const DeckEstimator& de = nav_ ? nav_->deck() : *plan_deck_;
+        const long long acts = in.tick + L;
+        if (in.tick % replan_ticks_ == 0 || !planner_->planned()) {
+          (void)planner_->Plan(acts, flown_.heli, de, corr, held_.tension_N);
+        }
+        const double F = planner_->TensionAt(acts);
+        if (std::isfinite(F)) {
+          plan = {F, params_.controller.hlc.robust.tension_plan.follow_weight};
+          prefer = &plan;
+        }
+      }
+      if (!hlc_.Update(flown_.heli, flown_.deck, flown_.cable, corr, prefer)) {
         return hlc_.output().status == HlcStatus::kNonFinite ? AutopilotStatus::kHlcNonFinite
                                                               : AutopilotStatus::kHlcInvalidInput;
       }

@@ -27,6 +27,7 @@
 #include "tl/control/llc.h"
 #include "tl/control/model_error.h"
 #include "tl/control/predictor.h"
+#include "tl/control/tension_planner.h"
 #include "tl/estimation/navigator.h"
 
 namespace tl {
@@ -45,6 +46,9 @@ struct AutopilotParams {
   // Set: measured mode, the navigator turns the SensorFrame into estimates. Unset: truth
   // mode, the input carries the estimates themselves (a perfect navigator).
   std::optional<NavigatorParams> navigator;
+  // Truth mode with controller.robust.tension_plan: the deck estimator the plan predicts the
+  // deck through, fed the true deck each tick (measured mode: the navigator's).
+  DeckEstimatorParams plan_deck;
 };
 
 // What the autopilot receives on one tick. Measured mode reads frame and r_fb; truth mode
@@ -106,6 +110,8 @@ class Autopilot {
   // The robust formulation with latency compensation: what the HLC and LLC flew on at the
   // last tick (the estimates predicted latency_ticks ahead; the estimates themselves otherwise).
   const FlightState& flown() const { return flown_; }
+  // controller.robust.tension_plan: the planner (null without it).
+  const TensionPlanner* tension_planner() const { return planner_ ? &*planner_ : nullptr; }
   bool measured() const { return nav_.has_value(); }
   // The hover trim from its own model alone (at rest, cable straight down, preferred
   // tension): measured mode flies it until the navigator is ready (trim_usable: it is
@@ -151,6 +157,11 @@ class Autopilot {
   // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state
   // at this tick's start (stepped each tick under the commands that acted, at the estimated
   // rates; the ring's record of that tick then holds the flapping and positions that acted).
+  // controller.robust.tension_plan: the planner, its replan period (ticks) and, in truth
+  // mode, its own deck estimator.
+  std::optional<TensionPlanner> planner_;
+  long long replan_ticks_ = 1;
+  std::optional<DeckEstimator> plan_deck_;
   std::optional<ActuatorModel> actuator_;
   ActuatorState actuator_state_;
   Vec2 asked_before_ = Vec2::Zero();  // the LLC's flapping at its update before

@@ -253,7 +253,7 @@ void ReadSensing(YamlSection sec, YamlSection est, const YamlSection& sim, Scena
   for (int i = 0; i < n.deck.num_modes; ++i) guesses += (i ? ", " : "") + NumberText(f_hz[i]);
   // A list of exactly num_modes (not one number for all: the guesses must differ).
   const YAML::Node fl = d.List("initial_freq_hz", "list of num_modes numbers", "Hz", guesses + "]",
-                               "the starting guesses of the tracked frequencies");
+                               "the starting guesses of the tracked frequencies (one number: a list of one)", true);
   const bool freq_given = d.Has("initial_freq_hz");
   if (freq_given) {
     if (static_cast<int>(fl.size()) != n.deck.num_modes) {
@@ -263,6 +263,7 @@ void ReadSensing(YamlSection sec, YamlSection est, const YamlSection& sim, Scena
       f_hz[i] = d.ToNumber(fl[i], fl[i], d.KeyPath("initial_freq_hz"), Range::PositiveUpTo(kMaxRateHz));
     }
   }
+  d.Record("initial_freq_hz", f_hz.data(), n.deck.num_modes);
   for (int i = 0; i < kDeckMaxModes; ++i) n.deck.initial_freq_radps[i] = kRadpsPerHz * f_hz[i];
   double fmin = n.deck.min_freq_radps / kRadpsPerHz, fmax = n.deck.max_freq_radps / kRadpsPerHz;
   d.Number("min_freq_hz", &fmin, Range::PositiveUpTo(kMaxRateHz), "Hz", "lower bound of the tracked frequencies");
@@ -745,6 +746,37 @@ void ReadController(YamlSection sec, Scenario* s) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
     }
   }
+  YamlSection plan = rob.Child("tension_plan");
+  TensionPlanParams& tp = r.tension_plan;
+  plan.Boolean("enabled", &tp.enabled,
+               "robust: plan the tension over a horizon to keep x, y small under the attitude lock "
+               "(docs/robust.md, \"The tension plan\")");
+  plan.Number("horizon_s", &tp.horizon_s, Range::PositiveUpTo(600.0), "s", "tension plan: its horizon");
+  plan.Number("horizon_periods", &tp.horizon_periods, Range::Closed(0.0, 100.0), "1",
+              "tension plan: its horizon at least this many periods of the deck's slowest roll or pitch mode");
+  plan.Number("replan_s", &tp.replan_s, Range::PositiveUpTo(600.0), "s", "tension plan: replanned this often");
+  plan.Number("weight_position", &tp.weight_position, Range::NonNegative(), "1/m^2",
+              "tension plan: cost of |x, y| from the anchor at each knot");
+  plan.Number("weight_velocity", &tp.weight_velocity, Range::NonNegative(), "s^2/m^2",
+              "tension plan: cost of |x', y'| relative to the anchor at each knot");
+  plan.Number("weight_rate", &tp.weight_rate, Range::NonNegative(), "1/(100 N)^2",
+              "tension plan: cost of the tension's change between knots");
+  plan.Number("weight_pref", &tp.weight_pref, Range::NonNegative(), "1/(100 N)^2",
+              "tension plan: cost of the tension's distance from controller.tension_pref_N");
+  plan.Number("min_tension_N", &tp.min_tension_N, Range::NonNegative(), "N", "tension plan: its lowest tension");
+  plan.Number("follow_weight", &tp.follow_weight, Range::NonNegative(), "1/(100 N)^2",
+              "tension plan: the per-tick solve's weight on the planned tension (in place of weight_tension)");
+  // The plan's keys act only with it enabled, and only on the robust formulation.
+  const bool robust = c.hlc.formulation == HlcFormulation::kRobust;
+  if (!robust && plan.Has("enabled")) plan.Warn("enabled", "has no effect: controller.hlc is not robust");
+  for (const char* k : {"horizon_s", "horizon_periods", "replan_s", "weight_position", "weight_velocity", "weight_rate",
+                        "weight_pref", "min_tension_N", "follow_weight"}) {
+    if (plan.Has(k) && (!robust || !tp.enabled)) {
+      plan.Warn(k, !robust ? "has no effect: controller.hlc is not robust"
+                           : "has no effect: controller.robust.tension_plan.enabled is false");
+    }
+  }
+  plan.Finish();
   rob.Finish();
   YamlSection lim = sec.Child("limits");
   InputLimits& L = c.limits;
@@ -1314,6 +1346,7 @@ AutopilotParams AutopilotParamsOf(const Scenario& s) {
   p.llc_every = s.llc_every;
   p.dt_s = s.sim.dt_s;
   p.latency_ticks = s.latency_ticks;
+  p.plan_deck = s.sensing.navigator.deck;
   return p;
 }
 

@@ -382,10 +382,15 @@ void YamlSection::Numbers(const char* key, double* out, int n, Range range, std:
 }
 
 YAML::Node YamlSection::List(const char* key, std::string_view kind, std::string_view unit,
-                             std::string_view fallback, std::string_view meaning) {
+                             std::string_view fallback, std::string_view meaning, bool scalar_is_list) {
   Declare(key, [&] { return kind; }, unit, [] { return ""; }, [&] { return fallback; }, meaning);
   if (!Has(key)) return YAML::Node();
   const YAML::Node n = Value(key);
+  if (scalar_is_list && n.IsScalar()) {
+    YAML::Node one(YAML::NodeType::Sequence);
+    one.push_back(n);
+    return one;
+  }
   if (!n.IsSequence()) FailAtKey(key, "expected a list, got " + Describe(n));
   return n;
 }

@@ -113,10 +113,14 @@ class YamlSection {
   void Numbers(const char* key, double* out, int n, Range range, std::string_view unit,
                std::string_view meaning, double to_si = 1.0);
   // A key read by the caller (lists of items): declared here with its own description;
-  // returns the list (an empty node when absent), which must be a sequence.
+  // returns the list (an empty node when absent), which must be a sequence (or, with
+  // scalar_is_list, one value: a list of one).
   YAML::Node List(const char* key, std::string_view kind, std::string_view unit,
-                  std::string_view fallback, std::string_view meaning);
+                  std::string_view fallback, std::string_view meaning, bool scalar_is_list = false);
   YamlSection Child(const char* key);
+  // Records the value of a numeric key (n numbers, each divided by to_si) when asked (the
+  // readers above do it; a caller that reads a List of numbers itself does it too).
+  void Record(const char* key, const double* v, int n, double to_si = 1.0) const;
   // Throws on the first key that no reader asked for, listing the valid ones.
   void Finish() const;
 
@@ -142,8 +146,6 @@ class YamlSection {
   template <class Kind, class RangeFn, class FallbackFn>
   void Declare(const char* key, Kind kind, std::string_view unit, RangeFn range, FallbackFn fallback,
                std::string_view meaning);
-  // Records the value of a numeric key (n numbers, each divided by to_si) when asked.
-  void Record(const char* key, const double* v, int n, double to_si = 1.0) const;
   // One key of the mapping: its name, its key node (for the line) and its value.
   struct Entry {
     std::string name;

@@ -1,6 +1,7 @@
 // Bounded least squares for small fixed sizes by a primal active-set method
 // (Lawson-Hanson / Stark-Parker BVLS). Fixed-size Eigen storage: no allocation.
 //  - SolveBoxLsq:          min |A x - b|^2                          lo <= x <= hi
+//  - SolveBoxQp:           min 1/2 x'H x - b'x                      lo <= x <= hi
 //  - SolvePenalizedBoxLsq: min rho |J x - r|^2 + |W (x - p)|^2       lo <= x <= hi
 //    (W diagonal > 0), the form of the HLC's E21 solve: a moment target J x = r held
 //    with weight rho, and a preference p that picks one point of a redundant set.
@@ -111,6 +112,45 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A, const Eigen::Matr
                          const Eigen::Matrix<double, N, 1>& lo, const Eigen::Matrix<double, N, 1>& hi,
                          Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
   return ActiveSetBox<N>(DenseBoxLsq<M, N>{A, b}, lo, hi, x, max_iterations);
+}
+
+// Quadratic problem 1/2 x'Hx - b'x, H symmetric positive definite: the free block solved by
+// Cholesky in max-size storage (no heap).
+template <int N>
+struct DenseBoxQp {
+  using VecN = Eigen::Matrix<double, N, 1>;
+  const Eigen::Matrix<double, N, N>& H;
+  const VecN& b;
+  VecN SolveFree(const int* bound, const VecN& x) const {
+    using MatFree = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
+    using VecFree = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+    int nfree = 0, cols[N];
+    for (int i = 0; i < N; ++i) {
+      if (bound[i] == 0) cols[nfree++] = i;
+    }
+    VecN z = x;
+    if (nfree == 0) return z;
+    MatFree Hf(nfree, nfree);
+    VecFree rhs(nfree);
+    for (int j = 0; j < nfree; ++j) {
+      rhs[j] = b[cols[j]];
+      for (int i = 0; i < N; ++i) {
+        if (bound[i] != 0) rhs[j] -= H(cols[j], i) * x[i];
+      }
+      for (int k = 0; k < nfree; ++k) Hf(j, k) = H(cols[j], cols[k]);
+    }
+    const VecFree zf = Eigen::LLT<MatFree>(Hf).solve(rhs);
+    for (int j = 0; j < nfree; ++j) z[cols[j]] = zf[j];
+    return z;
+  }
+  VecN Gradient(const VecN& x) const { return H * x - b; }
+};
+
+template <int N>
+BoxLsqResult SolveBoxQp(const Eigen::Matrix<double, N, N>& H, const Eigen::Matrix<double, N, 1>& b,
+                        const Eigen::Matrix<double, N, 1>& lo, const Eigen::Matrix<double, N, 1>& hi,
+                        Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
+  return ActiveSetBox<N>(DenseBoxQp<N>{H, b}, lo, hi, x, max_iterations);
 }
 
 // Penalised problem. On a free set F the minimiser has the closed form

@@ -81,6 +81,28 @@ struct SentCommand {
 // The robust formulation's model-error estimator (controller.robust): recursive least squares
 // with exponential forgetting over the residual of each body axis's translational and
 // rotational acceleration, regressed on [1, rotor part, cable part] (and the tail rotor's).
+// The tension plan (the robust formulation; tl/control/tension_planner.h): every
+// replan_s, the tension over the next horizon_s (or horizon_periods of the deck's slowest
+// roll or pitch mode, if longer), piecewise constant on kPlanKnots knots,
+// that keeps x and y relative to the anchor small under exact attitude tracking of the deck
+// the deck estimator predicts. Cost per knot: weight_position |p|^2 (per m^2) +
+// weight_velocity |v|^2 (per (m/s)^2) + weight_rate (per (100 N)^2 of change between knots)
+// + weight_pref (per (100 N)^2 from tension_pref_N); tension within [min_tension_N,
+// limits.tension_max_N]. The per-tick solve then prefers the plan's tension with
+// follow_weight (per (100 N)^2) in place of weight_tension.
+struct TensionPlanParams {
+  bool enabled = false;
+  double horizon_s = 2.4;
+  double horizon_periods = 1.2;
+  double replan_s = 0.2;
+  double weight_position = 1.0;
+  double weight_velocity = 0.1;
+  double weight_rate = 0.01;
+  double weight_pref = 1e-4;
+  double min_tension_N = 10.0;
+  double follow_weight = 10.0;
+};
+
 struct RobustParams {
   double memory_s = 5.0;          // forgetting time constant (s): lambda = exp(-dt / memory_s)
   double max_gain_error = 0.5;    // |rotor|, |cable| corrections at most this fraction
@@ -112,6 +134,7 @@ struct RobustParams {
   double servo_rate_dcol_per_s = 20.0;
   double servo_rate_dped_per_s = 100.0 / 9.0;
   double cyclic_max = 2.5;
+  TensionPlanParams tension_plan;
 };
 
 // x/y hold: an outer loop that trades a bounded attitude offset from the deck for

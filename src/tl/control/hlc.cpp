@@ -57,21 +57,27 @@ Vec3 ModelMoment(const MomentContext& c, const Vec4& u) {
     a_cmd_N = Vec3(0.0, 0.0, c.ref.a_N[2]);
   }
   const Vec3 abc = LlcInversion(m, c.R_NH, c.v_H, c.w_H, dped, F, l_H, a_cmd_N, c.corr);
-  if (c.corr != nullptr) {
+  return LlcMoment(m, c.corr, c.v_H, c.w_H, c.r_fb, abc, dped, F, l_H);
+}
+
+}  // namespace
+
+Vec3 LlcMoment(const HelicopterParams& m, const ModelCorrection* corr, const Vec3& v_H, const Vec3& w_H,
+               double r_fb, const Vec3& abc, double dped, double tension_N, const Vec3& l_H) {
+  const double F = tension_N;
+  if (corr != nullptr) {
     // The corrected model: the rotor's and the cable's moments scaled, the offset added.
     const Vec3 rotor = MomentInputMatrix(m) * abc;
     const Vec3 tail(0.0, 0.0, m.Izz * m.Nped * dped);
     const Vec3 cable = m.r_HC_H.cross(F * l_H);
-    return AeroMoment(m, c.v_H, c.w_H, c.r_fb) + (Vec3::Ones() + c.corr->moment_rotor).cwiseProduct(rotor) +
-           (Vec3::Ones() + c.corr->moment_tail).cwiseProduct(tail) +
-           (Vec3::Ones() + c.corr->moment_cable).cwiseProduct(cable) +
-           Vec3(m.Ixx, m.Iyy, m.Izz).cwiseProduct(c.corr->moment_offset_radps2);
+    return AeroMoment(m, v_H, w_H, r_fb) + (Vec3::Ones() + corr->moment_rotor).cwiseProduct(rotor) +
+           (Vec3::Ones() + corr->moment_tail).cwiseProduct(tail) +
+           (Vec3::Ones() + corr->moment_cable).cwiseProduct(cable) +
+           Vec3(m.Ixx, m.Iyy, m.Izz).cwiseProduct(corr->moment_offset_radps2);
   }
-  return AeroMoment(m, c.v_H, c.w_H, c.r_fb) + MomentInputMatrix(m) * abc +
-         Vec3(0.0, 0.0, m.Izz * m.Nped * dped) + m.r_HC_H.cross(F * l_H);
+  return AeroMoment(m, v_H, w_H, r_fb) + MomentInputMatrix(m) * abc + Vec3(0.0, 0.0, m.Izz * m.Nped * dped) +
+         m.r_HC_H.cross(F * l_H);
 }
-
-}  // namespace
 
 const char* ToString(HlcStatus s) {
   switch (s) {
@@ -144,7 +150,8 @@ void HigherLevelController::Reset(const HelicopterEstimate& est, const DeckState
 }
 
 bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckState& deck,
-                                   const CableMeasurement& cable, const ModelCorrection* corr) {
+                                   const CableMeasurement& cable, const ModelCorrection* corr,
+                                   const TensionPreference* tension) {
   const HelicopterParams& m = params_.model;
   const HlcParams& h = params_.hlc;
   const InputLimits& L = params_.limits;
@@ -178,9 +185,9 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   const double off = h.max_setpoint_offset_m;
   const Vec4 lo(est.p_NH_N[0] - off, est.p_NH_N[1] - off, L.tension_min_N, L.dped_min);
   const Vec4 hi(est.p_NH_N[0] + off, est.p_NH_N[1] + off, L.tension_max_N, L.dped_max);
-  const Vec4 pref(deck.p_NS_N[0], deck.p_NS_N[1], h.tension_pref_N, warm_[3]);
+  const Vec4 pref(deck.p_NS_N[0], deck.p_NS_N[1], tension ? tension->tension_N : h.tension_pref_N, warm_[3]);
   const Vec4 wsqrt(std::sqrt(h.weight_x_d), std::sqrt(h.weight_y_d),
-                   std::sqrt(h.weight_tension), std::sqrt(kDpedWeight));
+                   std::sqrt(tension ? tension->weight : h.weight_tension), std::sqrt(kDpedWeight));
 
   // Gauss-Newton in scaled unknowns y = u / scale, with backtracking; the moment target
   // is shifted by the residual left each iteration, which removes the penalty's bias.

@@ -44,6 +44,13 @@ struct HlcOutput {
   bool at_bound[4] = {false, false, false, false};  // x_d, y_d, F, dped at a limit
 };
 
+// A preference for the tension other than HlcParams' (tension_pref_N, weight_tension):
+// the robust formulation's tension plan (tl/control/tension_planner.h).
+struct TensionPreference {
+  double tension_N = 0.0;
+  double weight = 0.0;  // per (100 N)^2, >= 0
+};
+
 class HigherLevelController {
  public:
   // Throws std::invalid_argument on a non-invertible model (ValidateInvertibleForceModel),
@@ -55,8 +62,10 @@ class HigherLevelController {
   // One solve. Returns whether the output is usable: false with status kInvalidInput
   // (non-finite or singular inputs) or kNonFinite (non-finite residual; residual_Nm holds it).
   // corr: the model's correction (kRobust only; ignored by the other formulations, may be null).
+  // tension: in place of the parameters' preference (may be null).
   [[nodiscard]] bool Update(const HelicopterEstimate& est, const DeckState& deck,
-                            const CableMeasurement& cable, const ModelCorrection* corr = nullptr);
+                            const CableMeasurement& cable, const ModelCorrection* corr = nullptr,
+                            const TensionPreference* tension = nullptr);
   const HlcOutput& output() const { return out_; }
 
  private:
@@ -70,6 +79,13 @@ class HigherLevelController {
 Vec3 RequiredMoment(const HelicopterParams& model, const HlcParams& hlc,
                     const HelicopterEstimate& est, const DeckState& deck,
                     const Vec3& att_offset_rad = Vec3::Zero());
+
+// The body moment (N m) the model produces with the LLC's inputs abc = [a, b, dcol], the
+// pedal, the tension (N) along the body-axes cable direction l_H, at body velocity v_H (m/s),
+// rates w_H (rad/s) and yaw-damper state r_fb: the aerodynamic, rotor, tail and cable
+// moments, each corrected by corr when given (the robust formulation's ModelCorrection).
+Vec3 LlcMoment(const HelicopterParams& model, const ModelCorrection* corr, const Vec3& v_H, const Vec3& w_H,
+               double r_fb, const Vec3& abc, double dped, double tension_N, const Vec3& l_H);
 
 // The x/y hold's attitude offset (roll, pitch, 0) for the helicopter's estimate relative
 // to the deck; zero when the hold is off.
