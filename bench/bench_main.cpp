@@ -122,10 +122,14 @@ BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_flapping, "paper-flapping")->Unit(ben
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_winch, "paper-winch")->Unit(benchmark::kMillisecond)->UseRealTime();
 // The spectral deck (issue 12): the paper's autopilot on sensors over sea state 4, 300 s.
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, sea_state_4, "sea-state-4")->Unit(benchmark::kMillisecond)->UseRealTime();
-// The robust autopilot (issue 13): paper-robust (60 s), and the same case on the
-// transient-aware formulation (the 2x-per-step budget), and with 20 ms of loop latency (its
-// prediction at work).
+// The robust autopilot (issue 13): paper-robust (60 s), without its tension plan, the same
+// case on the transient-aware formulation (the 2x-per-step budget), and with 20 ms of loop
+// latency (its prediction at work).
 BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust, "paper-robust", "controller.hlc=robust")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_without_plan, "paper-robust",
+                  "controller.robust.tension_plan.enabled=false")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_on_transient_aware, "paper-robust", "controller.hlc=transient_aware")

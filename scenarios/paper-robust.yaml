@@ -1,6 +1,7 @@
 # The paper's case on the robust autopilot (issue 13): paper-long's transient-aware HLC and
 # x/y hold, over a model corrected in flight by the model-error estimator (controller.hlc
-# robust, controller.robust; docs/robust.md), for 60 s.
+# robust, controller.robust; docs/robust.md) and its tension planned over a deck period
+# (controller.robust.tension_plan; docs/robust.md, "The tension plan"), for 60 s.
 name: paper-robust
 description: paper case on the robust autopilot (model corrected in flight), 60 s
 sim:
@@ -24,6 +25,9 @@ controller:
     max_offset_deg: 0.2
     kp_per_s2: 0.25
     kd_per_s: 1.0
+  robust:
+    tension_plan:
+      enabled: true
 output:
   rate_hz: 50
 metrics:

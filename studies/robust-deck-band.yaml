@@ -4,8 +4,9 @@
 #   height (<= 1 cm), and how far is its excursion from what exact attitude tracking
 #   costs at the best constant tension (summary excursion_reference_m, excursion_ratio;
 #   docs/model.md)? The issue asks excursion_ratio <= 1.25 everywhere.
-# Case: paper-robust (60 s, truth) over a multisine deck (deck-envelope's, at 5 deg).
-# Size: 12 frequencies x 2 heights = 24 runs.
+# Case: paper-robust (60 s, truth) over a multisine deck (deck-envelope's, at 5 deg), its
+#   tension plan off (the per-tick solve's tension: before) and on (after).
+# Size: 12 frequencies x 2 heights x the tension plan off and on = 48 runs.
 # Run:  build/tetherland sweep studies/robust-deck-band.yaml --db /tmp/robust-deck-band.sqlite --jobs 2
 # Pass: the paper's bounds (truth), as elsewhere; where the reference exceeds 0.4/0.2 m
 #   the excursion bound cannot hold for any controller, and excursion_ratio is the measure.
@@ -22,6 +23,10 @@ vary:
   ship.multisine.pitch[0].freq_hz: {same_as: 'ship.multisine.roll[0].freq_hz'}
   ship.multisine.heave[0].freq_hz: {same_as: 'ship.multisine.roll[0].freq_hz'}
   controller.h_d_m: {grid: [2.0, 1.0]}
+  # The tension plan predicts the deck through a deck estimator (truth mode: its own, fed
+  # the true deck), whose first frequency guess must lie within a factor 2 of the deck's.
+  estimation.deck.initial_freq_hz: {same_as: 'ship.multisine.roll[0].freq_hz'}
+  controller.robust.tension_plan.enabled: {grid: [false, true]}
 seeds: 1
 seed: 1
 pass:

@@ -5,7 +5,7 @@
 #   asks 20 ms to pass and 50 ms to keep the attitude within 1 deg. (latency.yaml asks
 #   today's autopilot the sensors' part alone.)
 # Case: paper-measured (20 s, default sensors through the navigator), controller.hlc robust.
-# Size: 6 latencies x 2 x 20 seeds = 240 runs.
+# Size: 6 latencies x 2 x the tension plan off and on x 20 seeds = 480 runs.
 # Run:  build/tetherland sweep studies/robust-latency.yaml --db /tmp/robust-latency.sqlite --jobs 2
 # Pass: the measured bounds: attitude <= 1 deg per axis, |z - z_d| <= 3 cm,
 #   |x - x_S| <= 0.4 m, |y - y_S| <= 0.2 m over t >= 4 s.
@@ -25,6 +25,7 @@ vary:
   sensing.ship_heading.latency_s: {same_as: sensing.ahrs_euler.latency_s}
   controller.latency_s: {same_as: sensing.ahrs_euler.latency_s}
   controller.robust.compensate_sensor_latency: {grid: [true, false]}
+  controller.robust.tension_plan.enabled: {grid: [false, true]}
 seeds: 20
 seed: 1
 pass:

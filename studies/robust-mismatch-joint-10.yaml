@@ -5,7 +5,7 @@
 #   The issue asks >= 95% pass. r_hc is not drawn (a
 #   vector key has no uniform draw; robust-mismatch-single varies it alone).
 # Case: paper-robust (60 s, the paper's deck, truth mode).
-# Size: 200 draws.
+# Size: 200 draws x the tension plan off (before) and on (after) = 400 runs.
 # Run:  build/tetherland sweep studies/robust-mismatch-joint-10.yaml --db /tmp/robust-mismatch-joint-10.sqlite --jobs 2
 # Pass: the paper's bounds (truth), as robust-mismatch-single.
 
@@ -43,6 +43,7 @@ set:
   controller.model.Krfb: -9.5
   controller.model.r_hc_m: [0, 0, 0.5]
 vary:
+  controller.robust.tension_plan.enabled: {grid: [false, true]}
   helicopter.m: {scale: {uniform: [0.9, 1.1]}}
   helicopter.Ixx: {scale: {uniform: [0.9, 1.1]}}
   helicopter.Iyy: {scale: {uniform: [0.9, 1.1]}}

@@ -4,7 +4,9 @@
 #   paper-robust hold the paper's bounds? The issue asks x0.8 and x1.2; x0.9 and x1.1 show
 #   the trend. (mismatch-single varies the model against the plant instead: the same
 #   question from the other side, asked of today's autopilot.)
-# Case: paper-robust (60 s, the paper's deck, truth mode: nothing is drawn).
+# Case: paper-robust (60 s, the paper's deck, truth mode: nothing is drawn), its tension
+#   planned (controller.robust.tension_plan). One at a time, so the plan cannot be a grid
+#   here: before it (commit 4c6cd2e) 92 of 110 passed.
 # Size: 27 parameters x 4 factors + r_hc_m z at 0.4 and 0.6 m = 110 runs.
 # Run:  build/tetherland sweep studies/robust-mismatch-single.yaml --db /tmp/robust-mismatch-single.sqlite --jobs 2
 # Pass: the paper's bounds (truth): attitude <= 0.5 deg per axis, |z - z_d| <= 1 cm,

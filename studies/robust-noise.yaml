@@ -3,8 +3,8 @@
 #   seeds does the robust formulation hold within the measured bounds? (noise asks the same
 #   of today's autopilot over 100 seeds.)
 # Case: paper-measured (20 s, default sensors through the navigator) with controller.hlc
-#   robust.
-# Size: 3 noise levels x 20 seeds = 60 runs.
+#   robust, its tension plan off (before) and on (after).
+# Size: 3 noise levels x the tension plan off and on x 20 seeds = 120 runs.
 # Run:  build/tetherland sweep studies/robust-noise.yaml --db /tmp/robust-noise.sqlite --jobs 2
 # Pass: the measured bounds: attitude <= 1 deg per axis, |z - z_d| <= 3 cm,
 #   |x - x_S| <= 0.4 m, |y - y_S| <= 0.2 m over t >= 4 s.
@@ -15,6 +15,7 @@ set:
   controller.hlc: robust
 vary:
   sensing.noise_scale: {grid: [1, 2, 4]}
+  controller.robust.tension_plan.enabled: {grid: [false, true]}
 seeds: 20
 seed: 1
 pass:

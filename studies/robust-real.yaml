@@ -6,7 +6,7 @@
 #   truth (a perfect navigator), the elastic tether and the ideal cable, apart, to tell
 #   which part of the truth plant decides.
 # Case: paper-real with controller.hlc robust and controller.robust.rotor_dynamics true.
-# Size: 2 sensing modes x 2 cables x 20 seeds = 80 runs.
+# Size: 2 sensing modes x 2 cables x the tension plan off and on x 20 seeds = 160 runs.
 # Run:  build/tetherland sweep studies/robust-real.yaml --db /tmp/robust-real.sqlite --jobs 2
 # Pass: the issue's item 7 bounds (attitude 1 deg, |z - z_d| 3 cm, |x| 0.4 m, |y| 0.3 m) over t >= 4 s.
 
@@ -18,6 +18,7 @@ set:
 vary:
   sensing.mode: {grid: [measured, truth]}
   plant.cable: {grid: [elastic, ideal]}
+  controller.robust.tension_plan.enabled: {grid: [false, true]}
 seeds: 20
 seed: 1
 pass:

@@ -1,7 +1,8 @@
 // The robust autopilot's envelope (issue 13; CTest label "envelope"): the shipped studies
-// of items 1, 3 and 5 (studies/robust-mismatch-single.yaml, robust-deck-band.yaml,
-// robust-noise.yaml) are run whole, in process, on two threads: 194 runs, a second or two
-// on this 2-core VM. Each test asserts the envelope those studies measured on 2026-12-17
+// of items 1, 2, 3 and 5 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10 and
+// -20, robust-deck-band.yaml, robust-noise.yaml) are run whole, in process, on two threads:
+// 1,078 runs, about 10 s on this 2-core VM, most with the tension plan off and on (before
+// and after). Each test asserts the envelope those studies measured on 2026-12-17
 // (docs/robust.md, "What it measures") as a floor, so a change that loses any of it fails
 // here. Where the issue's bar is stricter and not yet met, the floor is today's count and
 // the message says what the issue asks: the floors are raised as the autopilot improves,
@@ -49,56 +50,93 @@ class Study {
   std::string db_path_;
 };
 
+// The runs of the tension plan's arm (controller.robust.tension_plan off: before; on: after).
+std::string Plan(bool on, const std::string& where) {
+  return std::string("\"controller.robust.tension_plan.enabled\" = '") + (on ? "true" : "false") + "' AND " + where;
+}
+
 // Item 1: each Table I parameter and r_hc of the plant singly at x0.8 ... x1.2 against the
-// nominal model, paper-robust (60 s, truth), the paper's bounds. The issue asks all 110.
+// nominal model, paper-robust (60 s, truth; its tension planned), the paper's bounds. The
+// issue asks all 110; before the tension plan 92 passed (y decided).
 TEST(Envelope, Item1OnePlantParameterAtATime) {
   const Study s("robust-mismatch-single");
   ASSERT_EQ(s.total(), 110);
   EXPECT_EQ(s.Count("status = 'ok'"), 110) << "a run diverged or stopped";
-  EXPECT_GE(s.Count("pass"), 92) << "every bound (the issue asks 110 of 110)";
-  EXPECT_GE(s.Count(kAtt + " <= 0.5"), 109) << "attitude within 0.5 deg (the issue asks 110)";
+  EXPECT_EQ(s.Count("pass"), 110) << "every bound";
+  EXPECT_EQ(s.Count(kAtt + " <= 0.5"), 110) << "attitude within 0.5 deg";
   EXPECT_EQ(s.Count("max_abs_z_err_m <= 0.01"), 110) << "|z - z_d| within 1 cm";
-  EXPECT_GE(s.Count("max_abs_x_rel_m <= 0.4"), 109) << "|x| within 0.4 m (the issue asks 110)";
-  EXPECT_GE(s.Count("max_abs_y_rel_m <= 0.2"), 92) << "|y| within 0.2 m (the issue asks 110)";
+  EXPECT_EQ(s.Count("max_abs_x_rel_m <= 0.4 AND max_abs_y_rel_m <= 0.2"), 110) << "|x| within 0.4 m, |y| within 0.2 m";
+}
+
+// Item 2: every plant parameter drawn at once, 200 draws, the plan off and on. The issue
+// asks >= 95% passing at +-10%, >= 80% at +-20% and none diverging.
+TEST(Envelope, Item2AllPlantParametersAtOnce) {
+  const Study ten("robust-mismatch-joint-10"), twenty("robust-mismatch-joint-20");
+  ASSERT_EQ(ten.total(), 400);
+  ASSERT_EQ(twenty.total(), 400);
+  EXPECT_EQ(ten.Count("status = 'ok'"), 400) << "+-10%: a run diverged or stopped";
+  EXPECT_EQ(twenty.Count("status = 'ok'"), 400) << "+-20%: a run diverged or stopped";
+  EXPECT_GE(ten.Count(Plan(true, "pass")), 190) << "+-10%, the plan: >= 95% of 200 pass";
+  EXPECT_GE(twenty.Count(Plan(true, "pass")), 160) << "+-20%, the plan: >= 80% of 200 pass";
+  EXPECT_GE(twenty.Count(Plan(true, "pass")), 195) << "+-20%, the plan: 195 of 200 measured";
+  // Before the plan (the per-tick solve's tension): y decided.
+  EXPECT_GE(ten.Count(Plan(false, "pass")), 101) << "+-10%, no plan (the issue asks 190)";
+  EXPECT_GE(twenty.Count(Plan(false, "pass")), 41) << "+-20%, no plan (the issue asks 160)";
 }
 
 // Item 3: the deck band, 5 deg of roll and pitch and 0.2 m of heave at one frequency from
-// 0.07 to 1.5 Hz, at h_d = 2 m and 1 m (24 runs). The issue asks attitude <= 0.5 deg,
+// 0.07 to 1.5 Hz, at h_d = 2 m and 1 m (24 runs a arm). The issue asks attitude <= 0.5 deg,
 // |z - z_d| <= 1 cm and excursion_ratio <= 1.25 at every one.
 TEST(Envelope, Item3DeckBand) {
   const Study s("robust-deck-band");
-  ASSERT_EQ(s.total(), 24);
-  EXPECT_EQ(s.Count("status = 'ok'"), 24);
-  // The attitude holds away from the tethered pendulum's resonance (0.15-0.3 Hz at 2 m,
-  // 0.2-0.4 Hz at 1 m) and below 1.5 Hz.
-  EXPECT_GE(s.Count(kAtt + " <= 0.5"), 13) << "attitude within 0.5 deg (the issue asks 24)";
-  EXPECT_EQ(s.Count(kAtt + " <= 0.5 AND \"ship.multisine.roll[0].freq_hz\" IN (0.07, 0.1, 0.5, 0.75, 1.0)"), 10)
-      << "attitude within 0.5 deg at 0.07, 0.1, 0.5, 0.75 and 1 Hz, both heights";
-  // The height holds at every frequency but 1.5 Hz (15 and 7.5 cm there).
-  EXPECT_EQ(s.Count("max_abs_z_err_m <= 0.01 AND \"ship.multisine.roll[0].freq_hz\" <= 1.0"), 22)
+  ASSERT_EQ(s.total(), 48);
+  EXPECT_EQ(s.Count("status = 'ok'"), 48);
+  const std::string band = "\"ship.multisine.roll[0].freq_hz\"";
+  // The height holds at every frequency but 1.5 Hz (7.5-17 cm there), either arm.
+  EXPECT_EQ(s.Count("max_abs_z_err_m <= 0.01 AND " + band + " <= 1.0"), 44)
       << "|z - z_d| within 1 cm up to 1 Hz (the issue asks 1.5 Hz too)";
-  EXPECT_GE(s.Count("excursion_ratio <= 1.25"), 1) << "excursion_ratio <= 1.25 (the issue asks 24)";
-  EXPECT_EQ(s.Count("excursion_ratio <= 2.3 AND \"ship.multisine.roll[0].freq_hz\" IN (0.07, 0.1, 0.5)"), 5)
-      << "within 2.3 times the reference at 0.07, 0.1 and 0.5 Hz (but 0.5 Hz at 1 m: 2.9)";
+  // Before the plan: the attitude holds away from the tethered pendulum's resonance
+  // (0.15-0.3 Hz at 2 m, 0.2-0.4 Hz at 1 m) and below 1.5 Hz.
+  EXPECT_GE(s.Count(Plan(false, kAtt + " <= 0.5")), 13) << "no plan: attitude within 0.5 deg (the issue asks 24)";
+  EXPECT_EQ(s.Count(Plan(false, kAtt + " <= 0.5 AND " + band + " IN (0.07, 0.1, 0.5, 0.75, 1.0)")), 10)
+      << "no plan: attitude within 0.5 deg at 0.07, 0.1, 0.5, 0.75 and 1 Hz, both heights";
+  EXPECT_GE(s.Count(Plan(false, "excursion_ratio <= 1.25")), 1) << "no plan: excursion_ratio <= 1.25 (the issue asks 24)";
+  // The plan: the attitude holds at 0.25 and 0.3 Hz at 2 m, at 0.225 and 0.4 Hz at 1 m as
+  // well (0.56 deg at 0.225 Hz at 2 m, 1.2 deg at 0.2 Hz).
+  EXPECT_GE(s.Count(Plan(true, kAtt + " <= 0.5")), 18) << "the plan: attitude within 0.5 deg (the issue asks 24)";
+  EXPECT_GE(s.Count(Plan(true, kAtt + " <= 0.5 AND " + band + " IN (0.07, 0.1, 0.225, 0.25, 0.3, 0.5, 0.75, 1.0)")),
+            13)
+      << "the plan: attitude within 0.5 deg at 0.07, 0.1, 0.5, 0.75 and 1 Hz, both heights, and at 0.25, 0.3 Hz at 2 m "
+         "and 0.225 Hz at 1 m";
+  EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 1.25")), 2) << "the plan: excursion_ratio <= 1.25 (the issue asks 24)";
+  EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 2.0")), 11) << "the plan: excursion_ratio <= 2 (the issue asks 1.25)";
 }
 
 // Item 5: measured sensors at noise x1, x2 and x4, 20 seeds each, paper-measured on the
-// robust formulation, the measured bounds (attitude 1 deg, |z - z_d| 3 cm, 0.4/0.2 m). The
-// issue asks every bound on all 20 seeds at x1 and x2, and the attitude within 1 deg at x4.
+// robust formulation, the plan off and on, the measured bounds (attitude 1 deg, |z - z_d|
+// 3 cm, 0.4/0.2 m). The issue asks every bound on all 20 seeds at x1 and x2, and the
+// attitude within 1 deg at x4.
 TEST(Envelope, Item5SensorNoise) {
   const Study s("robust-noise");
-  ASSERT_EQ(s.total(), 60);
-  EXPECT_EQ(s.Count("status = 'ok'"), 60);
-  const auto at = [&](int scale, const std::string& where) {
-    return s.Count("\"sensing.noise_scale\" = " + std::to_string(scale) + " AND " + where);
+  ASSERT_EQ(s.total(), 120);
+  EXPECT_EQ(s.Count("status = 'ok'"), 120);
+  const auto at = [&](bool plan, int scale, const std::string& where) {
+    return s.Count(Plan(plan, "\"sensing.noise_scale\" = " + std::to_string(scale) + " AND " + where));
   };
-  EXPECT_EQ(at(1, kAtt + " <= 1"), 20) << "noise x1: attitude within 1 deg";
-  EXPECT_EQ(at(1, "max_abs_z_err_m <= 0.03 AND max_abs_x_rel_m <= 0.4"), 20) << "noise x1: z and x";
-  EXPECT_GE(at(1, "pass"), 5) << "noise x1: every bound (the issue asks 20; y decides)";
-  EXPECT_EQ(at(2, kAtt + " <= 1"), 20) << "noise x2: attitude within 1 deg";
-  EXPECT_GE(at(2, "max_abs_z_err_m <= 0.03"), 18) << "noise x2: |z - z_d| within 3 cm (the issue asks 20)";
-  EXPECT_GE(at(2, "pass"), 2) << "noise x2: every bound (the issue asks 20)";
-  EXPECT_GE(at(4, kAtt + " <= 1"), 9) << "noise x4: attitude within 1 deg (the issue asks 20)";
+  for (const bool plan : {false, true}) {
+    const std::string arm = plan ? "the plan: " : "no plan: ";
+    EXPECT_EQ(at(plan, 1, kAtt + " <= 1"), 20) << arm << "noise x1: attitude within 1 deg";
+    EXPECT_EQ(at(plan, 2, kAtt + " <= 1"), 20) << arm << "noise x2: attitude within 1 deg";
+    EXPECT_GE(at(plan, 2, "max_abs_z_err_m <= 0.03"), 18) << arm << "noise x2: |z - z_d| within 3 cm (the issue asks 20)";
+  }
+  EXPECT_EQ(at(false, 1, "max_abs_z_err_m <= 0.03 AND max_abs_x_rel_m <= 0.4"), 20) << "no plan: noise x1: z and x";
+  EXPECT_GE(at(false, 1, "pass"), 5) << "no plan: noise x1: every bound (the issue asks 20; y decides)";
+  EXPECT_GE(at(false, 2, "pass"), 3) << "no plan: noise x2: every bound (the issue asks 20)";
+  EXPECT_GE(at(false, 4, kAtt + " <= 1"), 12) << "no plan: noise x4: attitude within 1 deg (the issue asks 20)";
+  EXPECT_EQ(at(true, 1, "max_abs_x_rel_m <= 0.4 AND max_abs_y_rel_m <= 0.2"), 20) << "the plan: noise x1: x and y";
+  EXPECT_GE(at(true, 1, "pass"), 19) << "the plan: noise x1: every bound (the issue asks 20; z decides one)";
+  EXPECT_GE(at(true, 2, "pass"), 14) << "the plan: noise x2: every bound (the issue asks 20)";
+  EXPECT_GE(at(true, 4, kAtt + " <= 1"), 17) << "the plan: noise x4: attitude within 1 deg (the issue asks 20)";
 }
 
 }  // namespace
