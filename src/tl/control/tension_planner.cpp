@@ -154,7 +154,9 @@ TensionPlanner::TensionPlanner(const ControllerParams& params, double dt_s) : pa
 
 long long TensionPlanner::KnotTicks(double horizon_s) const {
   // Knots of 1..kMaxKnotTicks ticks, of one substep up to kMaxSubTicks and of two above.
-  long long k = std::clamp<long long>(std::llround(horizon_s / kPlanKnots / dt_s_), 1, kMaxKnotTicks);
+  // (Clamped before rounding: a horizon from a deck frequency near 0 may be huge or inf.)
+  const double raw = std::clamp(horizon_s / kPlanKnots / dt_s_, 1.0, static_cast<double>(kMaxKnotTicks));
+  long long k = std::llround(std::isnan(raw) ? 1.0 : raw);
   if (k > kMaxSubTicks) k = 2 * std::max(1LL, std::llround(static_cast<double>(k) / 2.0));
   return std::min(k, kMaxKnotTicks);
 }
