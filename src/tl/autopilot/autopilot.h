@@ -154,14 +154,14 @@ class Autopilot {
   static long long SampleAge(long long tick, long long measured_tick, bool valid);
   void RecordSampleAges(long long tick);
   std::vector<SentCommand> sent_, in_flight_;
-  // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state
-  // at this tick's start (stepped each tick under the commands that acted, at the estimated
-  // rates; the ring's record of that tick then holds the flapping and positions that acted).
   // controller.robust.tension_plan: the planner, its replan period (ticks) and, in truth
   // mode, its own deck estimator.
   std::optional<TensionPlanner> planner_;
   long long replan_ticks_ = 1;
   std::optional<DeckEstimator> plan_deck_;
+  // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state
+  // at this tick's start (stepped each tick under the commands that acted, at the estimated
+  // rates; the ring's record of that tick then holds the flapping and positions that acted).
   std::optional<ActuatorModel> actuator_;
   ActuatorState actuator_state_;
   Vec2 asked_before_ = Vec2::Zero();  // the LLC's flapping at its update before

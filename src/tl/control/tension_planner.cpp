@@ -75,8 +75,8 @@ bool TrackingModel::Prepare(const DeckState& deck, double r_fb) {
   k0_ = lu.solve(tau - M00).head<2>();
   kv_ = lu.solve(Mat3(c_v_ * R.transpose())).topRows<2>();
   kl_ = lu.solve(Mat3(c_l_ * R.transpose())).topRows<2>();
-  p_NS_N_ = deck.p_NS_N;
   v_NS_N_ = deck.v_NS_N;
+  a_NS_N_ = deck.a_NS_N;
   p_attach_ = R * m.r_HC_H - Vec3(0.0, 0.0, params_->h_d_m);  // the attachment point less the CoM's offset
   return k0_.allFinite() && kv_.allFinite() && kl_.allFinite();
 }
@@ -108,25 +108,19 @@ Eigen::Matrix<double, 2, 4> TrackingModel::Jacobian(const Vec4d& rel, double F_N
   return A;
 }
 
+bool TrackingModel::RelativeAcceleration(const Vec4d& rel, double F_N, Vec2d* a, Vec2d* dadF_N) const {
+  Vec2d a0;
+  if (!Acceleration(rel, &a0, dadF_N)) return false;
+  *a = a0 + *dadF_N * F_N - a_NS_N_.head<2>();
+  return true;
+}
+
 bool TrackingAcceleration(const ControllerParams& params, const ModelCorrection* corr, const DeckState& deck,
                           const Vec4d& rel, double r_fb, Vec2d* a0_N, Vec2d* dadF_N) {
   TrackingModel model;
   model.SetModel(params, corr);
   return model.Prepare(deck, r_fb) && model.Acceleration(rel, a0_N, dadF_N);
 }
-
-namespace {
-
-// The acceleration relative to the anchor, (x'', y''), at tension F, and its tension coefficient.
-bool RelativeAcceleration(const TrackingModel& model, const DeckState& deck, const Vec4d& rel, double F_N, Vec2d* a,
-                          Vec2d* dadF) {
-  Vec2d a0;
-  if (!model.Acceleration(rel, &a0, dadF)) return false;
-  *a = a0 + *dadF * F_N - deck.a_NS_N.head<2>();
-  return true;
-}
-
-}  // namespace
 
 TensionPlanner::TensionPlanner(const ControllerParams& params, double dt_s) : params_(params), dt_s_(dt_s) {
   const TensionPlanParams& t = params.hlc.robust.tension_plan;
@@ -157,8 +151,8 @@ long long TensionPlanner::KnotTicks(double horizon_s) const {
   // (Clamped before rounding: a horizon from a deck frequency near 0 may be huge or inf.)
   const double raw = std::clamp(horizon_s / kPlanKnots / dt_s_, 1.0, static_cast<double>(kMaxKnotTicks));
   long long k = std::llround(std::isnan(raw) ? 1.0 : raw);
-  if (k > kMaxSubTicks) k = 2 * std::max(1LL, std::llround(static_cast<double>(k) / 2.0));
-  return std::min(k, kMaxKnotTicks);
+  if (k > kMaxSubTicks) k = 2 * std::llround(static_cast<double>(k) / 2.0);  // 4 or 6
+  return k;
 }
 
 double TensionPlanner::TensionAt(long long tick) const {
@@ -208,7 +202,7 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
     const size_t kk = static_cast<size_t>(k);
     if (k > 0) (void)deck.Predict(tick + k * knot_ticks, &d);
     Vec2d a, dadF;
-    if (!model.Prepare(d, est.r_fb) || !RelativeAcceleration(model, d, s, Fbar[k], &a, &dadF)) {
+    if (!model.Prepare(d, est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
       return false;
     }
     const Eigen::Matrix<double, 2, 4> A = model.Jacobian(s, Fbar[k]);
@@ -221,7 +215,7 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
     for (long long i = 0; i < n_sub; ++i) {
       if (i > 0) {
         (void)deck.Predict(tick + k * knot_ticks + i * sub_ticks, &d);
-        if (!model.Prepare(d, est.r_fb) || !RelativeAcceleration(model, d, s, Fbar[k], &a, &dadF)) {
+        if (!model.Prepare(d, est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
           return false;
         }
       }

@@ -38,6 +38,10 @@ class TrackingModel {
   // d(a0 + dadF F)/d(x, y, x', y') at rel (exact: the model is affine in the velocity, and the
   // cable's direction is the only way the position enters).
   Eigen::Matrix<double, 2, 4> Jacobian(const Eigen::Vector4d& rel, double F_N) const;
+  // The acceleration relative to the anchor at tension F_N, a0 + dadF F - the deck's (x, y),
+  // and dadF. False when not finite.
+  bool RelativeAcceleration(const Eigen::Vector4d& rel, double F_N, Eigen::Vector2d* a,
+                            Eigen::Vector2d* dadF_N) const;
 
  private:
   // The unit vector from the attachment point to the anchor, and its length (m).
@@ -53,7 +57,7 @@ class TrackingModel {
   const ModelCorrection* corr_ = nullptr;
   Mat3 b_H_ = Mat3::Zero(), c_v_ = Mat3::Zero(), c_l_ = Mat3::Zero();  // the moment's parts (SetModel)
   Vec3 b_ped_ = Vec3::Zero();
-  Vec3 p_NS_N_ = Vec3::Zero(), v_NS_N_ = Vec3::Zero();
+  Vec3 v_NS_N_ = Vec3::Zero(), a_NS_N_ = Vec3::Zero();  // the prepared deck's velocity, acceleration
   Vec3 p_attach_ = Vec3::Zero();  // attachment point relative to the CoM's point h_d over the anchor (m, N)
 };
 
@@ -82,7 +86,6 @@ class TensionPlanner {
   // (m, m/s in N; linearised about its rollout), and its knot's length (ticks).
   const Eigen::Vector4d& predicted(int k) const { return pred_[static_cast<size_t>(k)]; }
   long long knot_ticks() const { return knot_ticks_; }
-  long long plan_tick() const { return plan_tick_; }
 
  private:
   ControllerParams params_;
