@@ -727,3 +727,45 @@ TEST(DeckEstimator, StepsAllocateNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+// PredictSeries is Predict at every tick of its series, by a rotation recurrence rather
+// than a closed form at each: equal to rounding (1e-12 of the 4 deg, 0.3 m deck over 80
+// steps of 3 ticks), with two modes a channel and yaw wrapped.
+TEST(DeckEstimator, PredictSeriesIsPredictAtEachTick) {
+  const tl::DeckMotionParams deck = MultisineDeck();
+  DeckEstimatorParams p = OneMode(0.8);
+  p.num_modes = 2;
+  p.initial_freq_radps = {0.8, 2.0, 1.0};
+  DeckEstimator f(p);
+  const long long now = std::llround(20.0 / kTick);
+  for (long long k = 0; k <= now; ++k) {
+    const DeckState d = tl::DeckAt(deck, k * kTick);
+    const double v[tl::kNumDeckChannels] = {d.p_NS_N[0],   d.p_NS_N[1],   d.p_NS_N[2],
+                                            d.euler_rad[0], d.euler_rad[1], d.euler_rad[2]};
+    for (int c = 0; c < tl::kNumDeckChannels; ++c) (void)f.Update(static_cast<DeckChannel>(c), k, v[c]);
+  }
+  constexpr int kCount = 80;
+  constexpr long long kStep = 3;
+  std::array<DeckState, kCount> series;
+  ASSERT_TRUE(f.PredictSeries(now + 2, kStep, kCount, series.data()));
+  double worst = 0.0;
+  for (int m = 0; m < kCount; ++m) {
+    DeckState one;
+    ASSERT_TRUE(f.Predict(now + 2 + m * kStep, &one));
+    const DeckState& s = series[static_cast<size_t>(m)];
+    for (const auto& [a, b] : {std::pair{&s.p_NS_N, &one.p_NS_N}, {&s.v_NS_N, &one.v_NS_N}, {&s.a_NS_N, &one.a_NS_N},
+                               {&s.euler_rad, &one.euler_rad}, {&s.euler_rate_radps, &one.euler_rate_radps},
+                               {&s.euler_acc_radps2, &one.euler_acc_radps2}}) {
+      worst = std::max(worst, (*a - *b).cwiseAbs().maxCoeff());
+    }
+    if (m == 0) {
+      EXPECT_EQ(s.euler_rad, one.euler_rad);  // the first is Predict's own closed form
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_FALSE(DeckEstimator(p).PredictSeries(now, kStep, kCount, series.data()));  // nothing fused
+}
+
+}  // namespace

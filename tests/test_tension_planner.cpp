@@ -57,6 +57,54 @@ TEST(TensionPlanner, BoxQpIsTheBoxLeastSquaresOfTheSameProblem) {
   }
 }
 
+TEST(TensionPlanner, BoxQpMeetsItsOptimalityConditionsAtThePlansSize) {
+  // The plan's size, 40, with a third to a half of the box active and warm starts from a
+  // point on the bounds, so that the factor is appended to and deleted from many times.
+  // Checked against the conditions that define the minimiser (KKT: a free variable's
+  // gradient is zero, a held one's points outward), and against the box least squares
+  // of the same problem (BVLS, refactored each iteration).
+  std::mt19937 gen(11);
+  std::normal_distribution<double> n01;
+  std::uniform_int_distribution<int> side(-1, 1);
+  constexpr int M = 60, N = 40;
+  int changes = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, M, N> A;
+    Eigen::Matrix<double, M, 1> y;
+    for (int i = 0; i < M; ++i) {
+      y[i] = 4.0 * n01(gen);
+      for (int j = 0; j < N; ++j) A(i, j) = n01(gen);
+    }
+    const Eigen::Matrix<double, N, 1> lo = Eigen::Matrix<double, N, 1>::Constant(-0.2);
+    const Eigen::Matrix<double, N, 1> hi = Eigen::Matrix<double, N, 1>::Constant(0.3);
+    Eigen::Matrix<double, N, 1> x_qp, x_lsq = Eigen::Matrix<double, N, 1>::Zero();
+    for (int i = 0; i < N; ++i) x_qp[i] = side(gen) < 0 ? lo[i] : side(gen) > 0 ? hi[i] : 0.0;
+    const Eigen::Matrix<double, N, N> H = A.transpose() * A;
+    const Eigen::Matrix<double, N, 1> b = A.transpose() * y;
+    const BoxLsqResult r = SolveBoxQp<N>(H, b, lo, hi, &x_qp);
+    ASSERT_TRUE(r.converged) << trial;
+    changes += r.iterations - 1;
+    const Eigen::Matrix<double, N, 1> g = H * x_qp - b;
+    const double tol = 1e-9 * (1.0 + b.cwiseAbs().maxCoeff());
+    int held = 0;
+    for (int i = 0; i < N; ++i) {
+      if (x_qp[i] <= lo[i]) {
+        EXPECT_GT(g[i], -tol) << trial << " " << i;
+        ++held;
+      } else if (x_qp[i] >= hi[i]) {
+        EXPECT_LT(g[i], tol) << trial << " " << i;
+        ++held;
+      } else {
+        EXPECT_LT(std::abs(g[i]), tol) << trial << " " << i;
+      }
+    }
+    EXPECT_GE(held, N / 4) << trial;
+    EXPECT_TRUE((SolveBoxLsq<M, N>(A, y, lo, hi, &x_lsq).converged));
+    EXPECT_LT((x_lsq - x_qp).cwiseAbs().maxCoeff(), 1e-9) << trial;
+  }
+  EXPECT_GE(changes, 200);  // the updates were exercised: about 10 or more a solve
+}
+
 TEST(TensionPlanner, TrackingAccelerationIsTheHlcsSolveAtThatTension) {
   // A second formulation: the HLC's per-tick solve, the tension held at F by a stiff
   // preference, on the helicopter at the deck's attitude and rates, on the reference's

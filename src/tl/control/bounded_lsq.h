@@ -9,7 +9,6 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/QR>
 
@@ -114,43 +113,165 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A, const Eigen::Matr
   return ActiveSetBox<N>(DenseBoxLsq<M, N>{A, b}, lo, hi, x, max_iterations);
 }
 
-// Quadratic problem 1/2 x'Hx - b'x, H symmetric positive definite: the free block solved by
-// Cholesky in max-size storage (no heap).
+// Quadratic problem 1/2 x'Hx - b'x, H symmetric positive definite, by the same primal
+// active-set iteration as ActiveSetBox, with the free block's Cholesky factor kept from one
+// iteration to the next instead of refactored: a variable released appends a row to the
+// factor and one that meets its bound deletes its row, the triangle restored by Givens
+// rotations; each is O(n^2) where a refactorisation is O(n^3). Fixed-size storage.
 template <int N>
-struct DenseBoxQp {
+class BoxQpSolver {
+ public:
   using VecN = Eigen::Matrix<double, N, 1>;
-  const Eigen::Matrix<double, N, N>& H;
-  const VecN& b;
-  VecN SolveFree(const int* bound, const VecN& x) const {
-    using MatFree = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
-    using VecFree = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
-    int nfree = 0, cols[N];
+  using MatN = Eigen::Matrix<double, N, N>;
+
+  BoxLsqResult Solve(const MatN& H, const VecN& b, const VecN& lo, const VecN& hi, VecN* x,
+                     int max_iterations) {
+    // bound[i]: 0 free, -1 held at lo, +1 held at hi, 2 pinned (lo == hi).
+    *x = x->cwiseMax(lo).cwiseMin(hi);
     for (int i = 0; i < N; ++i) {
-      if (bound[i] == 0) cols[nfree++] = i;
+      bound_[i] = lo[i] >= hi[i] ? 2 : (*x)[i] <= lo[i] ? -1 : (*x)[i] >= hi[i] ? 1 : 0;
+    }
+    nfree_ = 0;
+    rhs_ = b;
+    for (int i = 0; i < N; ++i) {
+      if (bound_[i] == 0) {
+        free_[nfree_++] = i;
+      } else {
+        rhs_ -= H.col(i) * (*x)[i];
+      }
+    }
+    BoxLsqResult res;
+    if (!Refactor(H)) return res;
+    for (res.iterations = 1; res.iterations <= max_iterations; ++res.iterations) {
+      const VecN z = SolveFree(*x);
+      // Step toward z, stopping at the first bound that a free variable meets.
+      double step = 1.0;
+      int blocking = -1;
+      for (int j = 0; j < nfree_; ++j) {
+        const int i = free_[j];
+        const double d = z[i] - (*x)[i];
+        if (z[i] > hi[i] && d > 0.0 && (hi[i] - (*x)[i]) / d < step) {
+          step = (hi[i] - (*x)[i]) / d;
+          blocking = j;
+        } else if (z[i] < lo[i] && d < 0.0 && (lo[i] - (*x)[i]) / d < step) {
+          step = (lo[i] - (*x)[i]) / d;
+          blocking = j;
+        }
+      }
+      for (int j = 0; j < nfree_; ++j) (*x)[free_[j]] += step * (z[free_[j]] - (*x)[free_[j]]);
+      if (blocking >= 0) {
+        const int i = free_[blocking];
+        (*x)[i] = z[i] > hi[i] ? hi[i] : lo[i];
+        bound_[i] = z[i] > hi[i] ? 1 : -1;
+        rhs_ -= H.col(i) * (*x)[i];
+        Remove(blocking);
+        continue;
+      }
+      // Free set optimal: release the held variable whose gradient points most inward.
+      const VecN g = H * *x - b;
+      const double tol = 1e-12 * (1.0 + g.cwiseAbs().maxCoeff());
+      int release = -1;
+      double worst = tol;
+      for (int i = 0; i < N; ++i) {
+        const double inward = bound_[i] == -1 ? -g[i] : bound_[i] == 1 ? g[i] : 0.0;
+        if (inward > worst) {
+          worst = inward;
+          release = i;
+        }
+      }
+      if (release < 0) {
+        res.converged = true;
+        return res;
+      }
+      bound_[release] = 0;
+      rhs_ += H.col(release) * (*x)[release];
+      if (!Append(H, release) && !Refactor(H)) return res;
+    }
+    res.iterations = max_iterations;
+    return res;
+  }
+
+ private:
+  // The free block's factor L L' = H_FF from scratch, in the order of free_. False if a
+  // pivot is not positive (H not positive definite to working precision).
+  bool Refactor(const MatN& H) {
+    const int n = nfree_;
+    nfree_ = 0;
+    for (int j = 0; j < n; ++j) {
+      if (!Append(H, free_[j])) return false;
+    }
+    return true;
+  }
+  // Appends variable i as the factor's last row: L l = H_F,i, l_ii = sqrt(H_ii - l'l).
+  bool Append(const MatN& H, int i) {
+    const int n = nfree_;
+    double d = H(i, i);
+    for (int j = 0; j < n; ++j) {
+      double v = H(free_[j], i);
+      for (int k = 0; k < j; ++k) v -= L_(j, k) * L_(n, k);
+      v /= L_(j, j);
+      L_(n, j) = v;
+      d -= v * v;
+    }
+    if (!(d > 1e-14 * std::abs(H(i, i)))) return false;
+    L_(n, n) = std::sqrt(d);
+    free_[n] = i;
+    nfree_ = n + 1;
+    return true;
+  }
+  // Deletes the factor's row p: the rows below move up, one nonzero above the diagonal
+  // each, which Givens rotations of columns (k, k+1) remove; the last column drops.
+  void Remove(int p) {
+    const int n = nfree_ - 1;
+    for (int r = p; r < n; ++r) {
+      for (int k = 0; k <= r + 1; ++k) L_(r, k) = L_(r + 1, k);
+      free_[r] = free_[r + 1];
+    }
+    for (int k = p; k < n; ++k) {
+      const double a = L_(k, k), e = L_(k, k + 1);
+      const double r = std::hypot(a, e);
+      const double c = a / r, s = e / r;
+      for (int j = k; j < n; ++j) {
+        const double t1 = L_(j, k), t2 = L_(j, k + 1);
+        L_(j, k) = c * t1 + s * t2;
+        L_(j, k + 1) = c * t2 - s * t1;
+      }
+    }
+    nfree_ = n;
+  }
+  // The minimiser over the free variables, the held ones at x: H_FF z_F = b_F - H_FB x_B
+  // (rhs_'s free entries) by the factor's two triangular solves.
+  VecN SolveFree(const VecN& x) const {
+    const int n = nfree_;
+    double y[N];
+    for (int j = 0; j < n; ++j) {
+      double v = rhs_[free_[j]];
+      for (int k = 0; k < j; ++k) v -= L_(j, k) * y[k];
+      y[j] = v / L_(j, j);
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      double v = y[j];
+      for (int k = j + 1; k < n; ++k) v -= L_(k, j) * y[k];
+      y[j] = v / L_(j, j);
     }
     VecN z = x;
-    if (nfree == 0) return z;
-    MatFree Hf(nfree, nfree);
-    VecFree rhs(nfree);
-    for (int j = 0; j < nfree; ++j) {
-      rhs[j] = b[cols[j]];
-      for (int i = 0; i < N; ++i) {
-        if (bound[i] != 0) rhs[j] -= H(cols[j], i) * x[i];
-      }
-      for (int k = 0; k < nfree; ++k) Hf(j, k) = H(cols[j], cols[k]);
-    }
-    const VecFree zf = Eigen::LLT<MatFree>(Hf).solve(rhs);
-    for (int j = 0; j < nfree; ++j) z[cols[j]] = zf[j];
+    for (int j = 0; j < n; ++j) z[free_[j]] = y[j];
     return z;
   }
-  VecN Gradient(const VecN& x) const { return H * x - b; }
+
+  MatN L_;      // the free block's Cholesky factor, its leading nfree_ x nfree_
+  VecN rhs_;    // b - H_.B x_B: b less the held variables' part
+  int free_[N];  // the free variables, in the factor's order
+  int bound_[N];
+  int nfree_ = 0;
 };
 
 template <int N>
 BoxLsqResult SolveBoxQp(const Eigen::Matrix<double, N, N>& H, const Eigen::Matrix<double, N, 1>& b,
                         const Eigen::Matrix<double, N, 1>& lo, const Eigen::Matrix<double, N, 1>& hi,
                         Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
-  return ActiveSetBox<N>(DenseBoxQp<N>{H, b}, lo, hi, x, max_iterations);
+  BoxQpSolver<N> solver;
+  return solver.Solve(H, b, lo, hi, x, max_iterations);
 }
 
 // Penalised problem. On a free set F the minimiser has the closed form

@@ -70,11 +70,14 @@ bool TrackingModel::Prepare(const DeckState& deck, double r_fb) {
   B.col(0) = b_H_ * R.transpose().col(0);
   B.col(1) = b_H_ * R.transpose().col(1);
   B.col(2) = b_ped_;
-  const Eigen::PartialPivLU<Mat3> lu(B);
-  if (!(std::abs(lu.determinant()) > 1e-12)) return false;
-  k0_ = lu.solve(tau - M00).head<2>();
-  kv_ = lu.solve(Mat3(c_v_ * R.transpose())).topRows<2>();
-  kl_ = lu.solve(Mat3(c_l_ * R.transpose())).topRows<2>();
+  // B's x and y rows of its inverse by cofactors (B is 3 x 3 and well scaled: its columns
+  // are the moment per m/s^2 and per unit pedal).
+  const double det = B.determinant();
+  if (!(std::abs(det) > 1e-12)) return false;
+  const Eigen::Matrix<double, 2, 3> Binv_xy = B.inverse().topRows<2>();
+  k0_ = Binv_xy * (tau - M00);
+  kv_ = Binv_xy * c_v_ * R.transpose();
+  kl_ = Binv_xy * c_l_ * R.transpose();
   v_NS_N_ = deck.v_NS_N;
   a_NS_N_ = deck.a_NS_N;
   p_attach_ = R * m.r_HC_H - Vec3(0.0, 0.0, params_->h_d_m);  // the attachment point less the CoM's offset
@@ -192,17 +195,17 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
   // Roll out the tracking dynamics under Fbar from the state now relative to the anchor,
   // linearised: over knot k, s_(k+1) = Phi_k s_k + Gamma_k dF_k, the state Jacobian taken
   // at the knot's start and held over it, the acceleration held over each substep.
-  DeckState d;
-  (void)deck.Predict(tick, &d);
+  static_assert(kMaxKnotTicks / kMaxSubTicks <= 2, "deck_pred_ holds 2 substeps a knot");
+  (void)deck.PredictSeries(tick, sub_ticks, static_cast<int>(kPlanKnots * n_sub), deck_pred_.data());
+  const DeckState& d = deck_pred_[0];
   Vec4d s(est.p_NH_N[0] - d.p_NS_N[0], est.p_NH_N[1] - d.p_NS_N[1], est.v_NH_N[0] - d.v_NS_N[0],
           est.v_NH_N[1] - d.v_NS_N[1]);
   TrackingModel model;
   model.SetModel(params_, corr);
   for (int k = 0; k < kPlanKnots; ++k) {
     const size_t kk = static_cast<size_t>(k);
-    if (k > 0) (void)deck.Predict(tick + k * knot_ticks, &d);
     Vec2d a, dadF;
-    if (!model.Prepare(d, est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
+    if (!model.Prepare(deck_pred_[static_cast<size_t>(k * n_sub)], est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
       return false;
     }
     const Eigen::Matrix<double, 2, 4> A = model.Jacobian(s, Fbar[k]);
@@ -214,8 +217,7 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
     Vec4d Gm = Vec4d::Zero();
     for (long long i = 0; i < n_sub; ++i) {
       if (i > 0) {
-        (void)deck.Predict(tick + k * knot_ticks + i * sub_ticks, &d);
-        if (!model.Prepare(d, est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
+        if (!model.Prepare(deck_pred_[static_cast<size_t>(k * n_sub + i)], est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
           return false;
         }
       }

@@ -101,6 +101,8 @@ class TensionPlanner {
   // Scratch of Plan: the rollout's knot transitions (per u = F / 100 N) and its states.
   std::array<Eigen::Matrix4d, kPlanKnots> phi_;
   std::array<Eigen::Vector4d, kPlanKnots> gamma_, sbar_;
+  // The deck predicted at the rollout's substeps (at most 2 a knot).
+  std::array<DeckState, 2 * kPlanKnots> deck_pred_;
 };
 
 }  // namespace tl

@@ -64,6 +64,13 @@ Vec PTimesH(int m, const Cov<N>& P) {
   return out;
 }
 
+// Channel c's value (0), rate (1) or acceleration (2) in a DeckState.
+inline double& Component(DeckState* d, int c, int order) {
+  Vec3& v = c < 3 ? (order == 0 ? d->p_NS_N : order == 1 ? d->v_NS_N : d->a_NS_N)
+                  : (order == 0 ? d->euler_rad : order == 1 ? d->euler_rate_radps : d->euler_acc_radps2);
+  return v[c % 3];
+}
+
 // Closed-form rotation of one oscillator q'' = -w^2 q over dt (dt may be negative).
 inline void RotateMode(double w, double dt, double* q, double* qd) {
   const double c = std::cos(w * dt), s = std::sin(w * dt);
@@ -401,6 +408,41 @@ bool DeckEstimator::Predict(long long tick, DeckState* out) const {
   out->euler_rad = Vec3(val[kDeckRoll], val[kDeckPitch], val[kDeckYaw]);
   out->euler_rate_radps = Vec3(rate[kDeckRoll], rate[kDeckPitch], rate[kDeckYaw]);
   out->euler_acc_radps2 = Vec3(acc[kDeckRoll], acc[kDeckPitch], acc[kDeckYaw]);
+  return all;
+}
+
+bool DeckEstimator::PredictSeries(long long tick0, long long step_ticks, int count, DeckState* out) const {
+  if (out == nullptr || count <= 0) return false;
+  for (int m = 0; m < count; ++m) out[m] = DeckState{};
+  bool all = true;
+  const double h = static_cast<double>(step_ticks) * params_.tick_s;
+  for (int c = 0; c < kNumDeckChannels; ++c) {
+    const Channel& ch = ch_[c];
+    if (ch.fused == 0) {
+      all = false;
+      continue;
+    }
+    // Each mode rotated to tick0 in closed form, then by the step's rotation.
+    const double dt = (tick0 - ch.tick) * params_.tick_s;
+    for (int m = 0; m < count; ++m) Component(&out[m], c, 0) += ch.x[0];
+    for (int i = 0; i < params_.num_modes; ++i) {
+      const double w = ch.x[Wi(i)];
+      double q = ch.x[Qi(i)], qd = ch.x[Qi(i) + 1];
+      RotateMode(w, dt, &q, &qd);
+      const double cs = std::cos(w * h), sn = std::sin(w * h);
+      for (int m = 0; m < count; ++m) {
+        if (m > 0) {
+          const double q0 = q;
+          q = cs * q0 + sn / w * qd;
+          qd = -w * sn * q0 + cs * qd;
+        }
+        Component(&out[m], c, 0) += q;
+        Component(&out[m], c, 1) += qd;
+        Component(&out[m], c, 2) -= w * w * q;
+      }
+    }
+  }
+  for (int m = 0; m < count; ++m) out[m].euler_rad[2] = WrapAngle(out[m].euler_rad[2]);
   return all;
 }
 

@@ -123,6 +123,10 @@ class DeckEstimator {
   // Euler rates and accelerations are the derivatives of the ZYX Euler angles; yaw is
   // wrapped to (-pi, pi].
   [[nodiscard]] bool Predict(long long tick, DeckState* out) const;
+  // Predict at the count ticks tick0 + m step_ticks, m = 0 .. count - 1, into out[m]: the
+  // first in closed form as Predict, the rest by one rotation a step (no trigonometry
+  // beyond the first and the step's).
+  [[nodiscard]] bool PredictSeries(long long tick0, long long step_ticks, int count, DeckState* out) const;
 
   DeckEstimatorHealth health(long long tick) const;
   // Current estimate (the guess before the first sample); NaN for an invalid c or mode.
