@@ -25,6 +25,12 @@ controller:
     max_offset_deg: 0.2
     kp_per_s2: 0.25
     kd_per_s: 1.0
+    capture:            # engaged off the anchor or the deck's attitude: up to 8 deg, docs/robust.md
+      max_offset_deg: 8
+      near_m: 0.3
+      ramp_m: 1.0
+      settle_s: 2
+      attitude_deg: 5
   robust:
     tension_plan:
       enabled: true

@@ -18,6 +18,7 @@
 #include "allocation_counter.h"
 #include "truth_input.h"
 #include "tl/autopilot/autopilot.h"
+#include "tl/common/units.h"
 #include "tl/config/scenario.h"
 #include "tl/estimation/tether_geometry.h"
 #include "tl/plant/plant.h"
@@ -315,6 +316,69 @@ TEST(Autopilot, ReportsEachFailureAsAStatus) {
                                  tl::AutopilotStatus::kNavigatorTickNotIncreasing, tl::AutopilotStatus::kHlcInvalidInput,
                                  tl::AutopilotStatus::kHlcNonFinite, tl::AutopilotStatus::kLlcNonFinite}) {
     EXPECT_STRNE(tl::ToString(st), "unknown");
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The x/y hold's capture (controller.xy_hold.capture, on in paper-robust): armed on
+// engaging 2 m from the anchor or 20 deg off the deck's roll, not over the anchor on the
+// deck's attitude; released for good once within near_m for settle_s; and with it
+// paper-robust is back within the paper's bounds by 10 s from [2, 2] m, where without it it
+// is not (issue 13, item 6; studies/robust-recovery.yaml measures 24 offsets).
+TEST(Autopilot, CapturesWhenEngagedAwayAndHandsOverForGood) {
+  const tl::XyHoldParams& xy = tl::LoadScenario("paper-robust").controller.hlc.xy_hold;
+  ASSERT_GT(xy.capture_offset_rad, 0.0);
+  struct Case {
+    const char* set;
+    bool armed;
+  };
+  for (const Case& c : {Case{"initial.position_m=[2,2,-2]", true}, Case{"initial.euler_rad=[0.349,0,0]", true},
+                        Case{"initial.position_m=[0,0,-2]", false}}) {
+    const tl::Scenario s = tl::LoadScenario("paper-robust", {c.set});
+    tl::Autopilot ap(ParamsOf(s));
+    tl::StateVec x = tl::InitialState(s);
+    long long released = -1, inside_since = -1;
+    for (long long k = 0; k < s.steps; ++k) {
+      ASSERT_EQ(ap.Step(TruthInput(s, x, k)), tl::AutopilotStatus::kOk) << c.set << " " << k;
+      const tl::AutopilotOutput& o = ap.output();
+      if (k == 0) {
+        EXPECT_EQ(o.capturing, c.armed) << c.set;
+      }
+      // Once released, never again; released no sooner than settle_s within near_m.
+      const double r = tl::DistanceFromAnchor(o.heli, o.deck);
+      if (o.capturing) {
+        ASSERT_LT(released, 0) << c.set << " " << k;
+        inside_since = r < xy.capture_near_m ? (inside_since < 0 ? k : inside_since) : -1;
+      } else if (released < 0 && k > 0 && c.armed) {
+        released = k;
+        ASSERT_GE(inside_since, 0) << c.set;
+        EXPECT_GE(static_cast<double>(k - inside_since) * s.sim.dt_s, xy.capture_settle_s - 1.5 * s.sim.dt_s) << c.set;
+      }
+      (void)tl::Rk4Step(s.plant, s.ship, static_cast<double>(k) * s.sim.dt_s, s.sim.dt_s, o.command, &x);
+    }
+    if (c.armed) {
+      EXPECT_GT(released, 0) << c.set;
+      EXPECT_LT(static_cast<double>(released) * s.sim.dt_s, 10.0) << c.set;
+    }
+  }
+  // The closed loop from [2, 2] m: the bounds over t >= 10 s with capture, not without.
+  for (const bool on : {true, false}) {
+    std::vector<std::string> set = {"initial.position_m=[2,2,-2]", "metrics.settle_s=10"};
+    if (!on) set.push_back("controller.xy_hold.capture.max_offset_deg=0");
+    const tl::RunResult r = tl::Simulate(tl::LoadScenario("paper-robust", set), nullptr);
+    ASSERT_TRUE(r.ok) << r.reason;
+    const tl::WindowMetrics& m = r.settled;
+    const double xy_max = std::max(m.max_abs_x_rel_m, m.max_abs_y_rel_m);
+    if (on) {
+      EXPECT_LE(m.max_abs_x_rel_m, 0.4);
+      EXPECT_LE(m.max_abs_y_rel_m, 0.2);
+      EXPECT_LE(m.max_abs_att_err_rad.maxCoeff(), 0.5 * tl::kRadPerDeg);
+    } else {
+      EXPECT_GT(xy_max, 0.5);  // measured 1.16 m
+    }
   }
 }
 

@@ -957,6 +957,8 @@ TEST(Hardening, SettingsWithNoEffectAreRefusedOrWarned) {
   EXPECT_TRUE(has(w, "controller.dt_hlc_s: 30 s is longer than sim.duration_s = 20 s"));
   w = warnings("controller:\n  xy_hold:\n    kp_per_s2: 1\n");
   EXPECT_TRUE(has(w, "scen.yaml:3: controller.xy_hold.kp_per_s2: has no effect: the x/y hold is off"));
+  w = warnings("controller:\n  xy_hold:\n    capture:\n      near_m: 0.5\n");
+  EXPECT_TRUE(has(w, "scen.yaml:4: controller.xy_hold.capture.near_m: has no effect: capture is off"));
   w = warnings("helicopter:\n  tau_f: 0.05\n  Ab: -0.2\n");
   EXPECT_TRUE(has(w, "scen.yaml:2: helicopter.tau_f: has no effect: the plant takes the rotor response"));
   EXPECT_TRUE(has(w, "scen.yaml:3: helicopter.Ab: has no effect"));

@@ -1,8 +1,9 @@
 // The robust autopilot's envelope (issue 13; CTest label "envelope"): the shipped studies
-// of items 1, 2, 3 and 5 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10 and
-// -20, robust-deck-band.yaml, robust-noise.yaml) are run whole, in process, on two threads:
-// 1,078 runs, about 10 s on this 2-core VM, most with the tension plan off and on (before
-// and after). Each test asserts the envelope those studies measured on 2026-12-17
+// of items 1, 2, 3, 5 and 6 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
+// and -20, robust-deck-band.yaml, robust-noise.yaml, robust-recovery.yaml and
+// robust-recovery-attitude.yaml) are run whole, in process, on two threads: 1,138 runs,
+// about 10 s on this 2-core VM, most before and after (the tension plan or the x/y hold's
+// capture off and on). Each test asserts the envelope those studies measured on 2026-12-17
 // (docs/robust.md, "What it measures") as a floor, so a change that loses any of it fails
 // here. Where the issue's bar is stricter and not yet met, the floor is today's count and
 // the message says what the issue asks: the floors are raised as the autopilot improves,
@@ -137,6 +138,22 @@ TEST(Envelope, Item5SensorNoise) {
   EXPECT_GE(at(true, 1, "pass"), 19) << "the plan: noise x1: every bound (the issue asks 20; z decides one)";
   EXPECT_GE(at(true, 2, "pass"), 14) << "the plan: noise x2: every bound (the issue asks 20)";
   EXPECT_GE(at(true, 4, kAtt + " <= 1"), 17) << "the plan: noise x4: attitude within 1 deg (the issue asks 20)";
+}
+
+// Item 6: engaged 1, 2 or 3 m from the anchor in 8 directions, or 20 deg off the deck in
+// each axis (either sign), paper-robust back within the paper's bounds over t >= 10 s: the
+// x/y hold's capture off (before) and on (paper-robust's 8 deg). The issue asks every case.
+TEST(Envelope, Item6Recovery) {
+  const Study offsets("robust-recovery"), attitudes("robust-recovery-attitude");
+  ASSERT_EQ(offsets.total(), 48);
+  ASSERT_EQ(attitudes.total(), 12);
+  const auto capture = [](bool on, const std::string& where) {
+    return std::string("\"controller.xy_hold.capture.max_offset_deg\" = ") + (on ? "8" : "0") + " AND " + where;
+  };
+  EXPECT_EQ(offsets.Count(capture(true, "pass")), 24) << "capture: every offset back by 10 s";
+  EXPECT_EQ(attitudes.Count(capture(true, "pass")), 6) << "capture: every attitude back by 10 s";
+  EXPECT_GE(offsets.Count(capture(false, "pass")), 8) << "no capture: offsets back by 10 s (the issue asks 24)";
+  EXPECT_GE(attitudes.Count(capture(false, "pass")), 2) << "no capture: attitudes back by 10 s (the issue asks 6)";
 }
 
 }  // namespace

@@ -424,4 +424,43 @@ TEST(Hlc, ConstructorErrorsNameTheParameter) {
   cp = Params();
   cp.hlc.xy_hold.kd_per_s = -1.0;
   EXPECT_EQ(message(cp), "controller xy_hold: kd_per_s: must be >= 0");
+  cp = Params();
+  cp.hlc.xy_hold.capture_ramp_m = 0.0;
+  EXPECT_EQ(message(cp), "controller xy_hold capture: ramp_m: must be > 0");
 }
+
+namespace {
+
+// The x/y hold's bound under capture, read off a saturated hold (kp so large that tanh is
+// +-1, so the offset is the bound itself): the hold's own bound within near_m and when not
+// capturing, capture's beyond near_m + ramp_m, linear in the distance between.
+TEST(Hlc, XyHoldCaptureGrowsTheBoundWithTheDistance) {
+  tl::XyHoldParams p;
+  p.max_offset_rad = 0.2 * tl::kRadPerDeg;
+  p.kp_per_s2 = 1e9;
+  p.kd_per_s = 0.0;
+  p.capture_offset_rad = 8.0 * tl::kRadPerDeg;
+  p.capture_near_m = 0.3;
+  p.capture_ramp_m = 1.0;
+  const tl::DeckState deck;
+  tl::HelicopterEstimate est;
+  const auto pitch_at = [&](double x_m, bool capturing) {
+    est.p_NH_N = tl::Vec3(x_m, 0.0, -2.0);
+    return tl::XyHoldOffset(p, 9.81, est, deck, capturing)[1];
+  };
+  EXPECT_DOUBLE_EQ(pitch_at(0.2, true), p.max_offset_rad);
+  EXPECT_DOUBLE_EQ(pitch_at(2.0, false), p.max_offset_rad);
+  EXPECT_NEAR(pitch_at(0.8, true), p.max_offset_rad + 0.5 * (p.capture_offset_rad - p.max_offset_rad), 1e-15);
+  EXPECT_DOUBLE_EQ(pitch_at(1.3, true), p.capture_offset_rad);
+  EXPECT_DOUBLE_EQ(pitch_at(3.0, true), p.capture_offset_rad);
+  EXPECT_DOUBLE_EQ(pitch_at(-3.0, true), -p.capture_offset_rad);
+  // With the hold itself off, capture alone steers, and nothing within near_m.
+  p.max_offset_rad = 0.0;
+  EXPECT_EQ(pitch_at(0.2, true), 0.0);
+  EXPECT_DOUBLE_EQ(pitch_at(3.0, true), p.capture_offset_rad);
+  // The distance is horizontal: the height does not enter.
+  est.p_NH_N = tl::Vec3(0.6, 0.8, -40.0);
+  EXPECT_DOUBLE_EQ(tl::DistanceFromAnchor(est, deck), 1.0);
+}
+
+}  // namespace

@@ -112,6 +112,14 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
   if (out_.engaged_now) {
     out_.engaged = true;
     hlc_.Reset(out_.heli, out_.deck);
+    // The x/y hold's capture, armed on engaging away from the anchor or off the deck's
+    // roll or pitch.
+    const XyHoldParams& xy = params_.controller.hlc.xy_hold;
+    const Vec3 att_err = out_.heli.euler_rad - out_.deck.euler_rad;
+    hlc_.SetCapturing(xy.capture_offset_rad > 0.0 &&
+                      (DistanceFromAnchor(out_.heli, out_.deck) > xy.capture_near_m ||
+                       std::max(std::abs(att_err[0]), std::abs(att_err[1])) > xy.capture_attitude_rad));
+    capture_inside_since_ = -1;
   }
   // Truth mode's tension plan: the true deck into its deck estimator.
   if (plan_deck_) {
@@ -202,6 +210,20 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
           prefer = &plan;
         }
       }
+      // The capture latch, released for good once within near_m for settle_s.
+      if (hlc_.capturing()) {
+        const XyHoldParams& xy = params_.controller.hlc.xy_hold;
+        if (DistanceFromAnchor(flown_.heli, flown_.deck) >= xy.capture_near_m) {
+          capture_inside_since_ = -1;
+        } else if (capture_inside_since_ < 0) {
+          capture_inside_since_ = in.tick;
+        }
+        if (capture_inside_since_ >= 0 &&
+            static_cast<double>(in.tick - capture_inside_since_) * params_.dt_s >= xy.capture_settle_s) {
+          hlc_.SetCapturing(false);
+        }
+      }
+      out_.capturing = hlc_.capturing();
       if (!hlc_.Update(flown_.heli, flown_.deck, flown_.cable, corr, prefer)) {
         return hlc_.output().status == HlcStatus::kNonFinite ? AutopilotStatus::kHlcNonFinite
                                                               : AutopilotStatus::kHlcInvalidInput;

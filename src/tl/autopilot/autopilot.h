@@ -83,6 +83,7 @@ struct AutopilotOutput {
   bool engaged_now = false;    // engaged on this tick
   bool hlc_updated = false;    // the HLC solved on this tick (hlc() is its solution)
   bool llc_updated = false;    // the LLC updated: a new command on this tick
+  bool capturing = false;      // the x/y hold's capture is on (controller.xy_hold.capture)
   HelicopterEstimate heli;     // the helicopter it flew on at this tick
   DeckState deck;              // the deck it flew on at this tick
   CableMeasurement cable;      // the cable it flew on at this tick
@@ -159,6 +160,8 @@ class Autopilot {
   std::optional<TensionPlanner> planner_;
   long long replan_ticks_ = 1;
   std::optional<DeckEstimator> plan_deck_;
+  // controller.xy_hold.capture: the tick the helicopter came within near_m (-1: not within).
+  long long capture_inside_since_ = -1;
   // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state
   // at this tick's start (stepped each tick under the commands that acted, at the estimated
   // rates; the ring's record of that tick then holds the flapping and positions that acted).

@@ -684,8 +684,38 @@ void ReadController(YamlSection sec, Scenario* s) {
   xy.Number("kp_per_s2", &c.hlc.xy_hold.kp_per_s2, Range::NonNegative(), "1/s^2",
             "x/y hold: commanded x'' = -(kp e + kd e') relative to the anchor, within the bound");
   xy.Number("kd_per_s", &c.hlc.xy_hold.kd_per_s, Range::NonNegative(), "1/s", "x/y hold: velocity gain");
-  if (c.hlc.xy_hold.max_offset_rad == 0.0 && (xy.Has("kp_per_s2") || xy.Has("kd_per_s"))) {
+  if (c.hlc.xy_hold.max_offset_rad == 0.0 && (xy.Has("kp_per_s2") || xy.Has("kd_per_s")) &&
+      !xy.Has("capture")) {
     xy.Warn(xy.Has("kp_per_s2") ? "kp_per_s2" : "kd_per_s", "has no effect: the x/y hold is off (max_offset_deg is 0)");
+  }
+  {
+    YamlSection cap = xy.Child("capture");
+    XyHoldParams& h = c.hlc.xy_hold;
+    double cap_deg = h.capture_offset_rad * 180.0 / std::numbers::pi;
+    cap.Number("max_offset_deg", &cap_deg, Range::Closed(0.0, 30.0), "deg",
+               "x/y hold capture: the bound the attitude offset grows to far from the anchor, when engaged "
+               "beyond near_m (0: off)");
+    h.capture_offset_rad = cap_deg * std::numbers::pi / 180.0;
+    cap.Number("near_m", &h.capture_near_m, Range::NonNegative(), "m",
+               "x/y hold capture: armed on engaging beyond it; the bound grows from it with the distance");
+    cap.Number("ramp_m", &h.capture_ramp_m, Range::Positive(), "m",
+               "x/y hold capture: the distance beyond near_m at which the bound reaches max_offset_deg");
+    cap.Number("settle_s", &h.capture_settle_s, Range::NonNegative(), "s",
+               "x/y hold capture: ends for good once within near_m this long");
+    double cap_att_deg = h.capture_attitude_rad * 180.0 / std::numbers::pi;
+    cap.Number("attitude_deg", &cap_att_deg, Range::Closed(0.0, 90.0), "deg",
+               "x/y hold capture: also armed on engaging off the deck's roll or pitch by more than this");
+    h.capture_attitude_rad = cap_att_deg * std::numbers::pi / 180.0;
+    for (const char* key : {"near_m", "ramp_m", "settle_s", "attitude_deg"}) {
+      if (h.capture_offset_rad == 0.0 && cap.Has(key)) {
+        cap.Warn(key, "has no effect: capture is off (max_offset_deg is 0)");
+        break;
+      }
+    }
+    if (h.capture_offset_rad > 0.0 && h.capture_offset_rad < h.max_offset_rad) {
+      cap.Warn("max_offset_deg", "has no effect: it is below xy_hold.max_offset_deg");
+    }
+    cap.Finish();
   }
   xy.Finish();
   YamlSection rob = sec.Child("robust");

@@ -145,10 +145,22 @@ struct RobustParams {
 // heading axes and L = max_offset_rad, turns the x/y zero dynamics into a damped
 // second-order system while |offset| <= L. The attitude law then tracks deck + offset.
 // max_offset_rad = 0 turns it off (the core formulations as they were).
+// Capture: engaged far from the anchor (beyond capture_near_m) or off the deck's roll or
+// pitch (by more than capture_attitude_rad), the bound grows with the
+// distance r from the anchor, L + (capture_offset_rad - L) clamp((r - capture_near_m) /
+// capture_ramp_m, 0, 1), until the helicopter has stayed within capture_near_m for
+// capture_settle_s; then it is L for good (the autopilot keeps the latch). Within
+// capture_near_m the bound is L either way, so the hand-over is seamless.
+// capture_offset_rad = 0 turns capture off.
 struct XyHoldParams {
   double max_offset_rad = 0.0;
   double kp_per_s2 = 0.25;
   double kd_per_s = 1.0;
+  double capture_offset_rad = 0.0;
+  double capture_near_m = 0.3;
+  double capture_ramp_m = 1.0;
+  double capture_settle_s = 2.0;
+  double capture_attitude_rad = 0.0872664625997164788;  // 5 deg
 };
 
 // HLC parameters: attitude PD (E20), the E21 solve's bounds, preference and stopping.

@@ -1,5 +1,6 @@
 #include "tl/control/hlc.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -90,16 +91,25 @@ const char* ToString(HlcStatus s) {
   return "unknown";
 }
 
+double DistanceFromAnchor(const HelicopterEstimate& est, const DeckState& deck) {
+  return std::hypot(est.p_NH_N[0] - deck.p_NS_N[0], est.p_NH_N[1] - deck.p_NS_N[1]);
+}
+
 Vec3 XyHoldOffset(const XyHoldParams& p, double g, const HelicopterEstimate& est,
-                  const DeckState& deck) {
-  if (p.max_offset_rad <= 0.0) return Vec3::Zero();
+                  const DeckState& deck, bool capturing) {
+  // The bound: max_offset_rad, or while capturing grown with the distance from the anchor.
+  double L = p.max_offset_rad;
+  if (capturing && p.capture_offset_rad > L) {
+    const double far = std::clamp((DistanceFromAnchor(est, deck) - p.capture_near_m) / p.capture_ramp_m, 0.0, 1.0);
+    L += (p.capture_offset_rad - L) * far;
+  }
+  if (L <= 0.0) return Vec3::Zero();
   // Position and velocity relative to the anchor, in the deck's heading axes.
   const double c = std::cos(deck.euler_rad[2]), s = std::sin(deck.euler_rad[2]);
   const Vec3 dp = est.p_NH_N - deck.p_NS_N, dv = est.v_NH_N - deck.v_NS_N;
   const double ex = c * dp[0] + s * dp[1], ey = -s * dp[0] + c * dp[1];
   const double vx = c * dv[0] + s * dv[1], vy = -s * dv[0] + c * dv[1];
   // Smoothly bounded offsets that command x_ddot = -(kp ex + kd vx), likewise in y.
-  const double L = p.max_offset_rad;
   const double pitch = L * std::tanh((p.kp_per_s2 * ex + p.kd_per_s * vx) / (g * L));
   const double roll = -L * std::tanh((p.kp_per_s2 * ey + p.kd_per_s * vy) / (g * L));
   return {roll, pitch, 0.0};
@@ -142,6 +152,11 @@ HigherLevelController::HigherLevelController(const ControllerParams& params) : p
   if (!(h.xy_hold.max_offset_rad >= 0.0)) bad(" xy_hold", "max_offset_deg: must be >= 0");
   if (!(h.xy_hold.kp_per_s2 >= 0.0)) bad(" xy_hold", "kp_per_s2: must be >= 0");
   if (!(h.xy_hold.kd_per_s >= 0.0)) bad(" xy_hold", "kd_per_s: must be >= 0");
+  if (!(h.xy_hold.capture_offset_rad >= 0.0)) bad(" xy_hold capture", "max_offset_deg: must be >= 0");
+  if (!(h.xy_hold.capture_near_m >= 0.0)) bad(" xy_hold capture", "near_m: must be >= 0");
+  if (!(h.xy_hold.capture_ramp_m > 0.0)) bad(" xy_hold capture", "ramp_m: must be > 0");
+  if (!(h.xy_hold.capture_settle_s >= 0.0)) bad(" xy_hold capture", "settle_s: must be >= 0");
+  if (!(h.xy_hold.capture_attitude_rad >= 0.0)) bad(" xy_hold capture", "attitude_deg: must be >= 0");
 }
 
 void HigherLevelController::Reset(const HelicopterEstimate& est, const DeckState& deck) {
@@ -178,7 +193,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   c.v_H = h.formulation == HlcFormulation::kPaper
               ? Vec3(c.R_NH.transpose() * Vec3(0.0, 0.0, deck.v_NS_N[2]))  // E18: settled
               : Vec3(c.R_NH.transpose() * est.v_NH_N);
-  const Vec3 offset = XyHoldOffset(h.xy_hold, m.g_mps2, est, deck);
+  const Vec3 offset = XyHoldOffset(h.xy_hold, m.g_mps2, est, deck, capturing_);
   const Vec3 tau_req = RequiredMoment(m, h, est, deck, offset);
 
   // Bounds: set-points within the offset of the helicopter, tension and pedal limits.

@@ -67,10 +67,14 @@ class HigherLevelController {
                             const CableMeasurement& cable, const ModelCorrection* corr = nullptr,
                             const TensionPreference* tension = nullptr);
   const HlcOutput& output() const { return out_; }
+  // The x/y hold's capture bound on or off for the next updates (the autopilot's latch).
+  void SetCapturing(bool capturing) { capturing_ = capturing; }
+  bool capturing() const { return capturing_; }
 
  private:
   ControllerParams params_;
   HlcOutput out_;
+  bool capturing_ = false;
   Eigen::Vector4d warm_ = Eigen::Vector4d::Zero();
 };
 
@@ -88,8 +92,11 @@ Vec3 LlcMoment(const HelicopterParams& model, const ModelCorrection* corr, const
                double r_fb, const Vec3& abc, double dped, double tension_N, const Vec3& l_H);
 
 // The x/y hold's attitude offset (roll, pitch, 0) for the helicopter's estimate relative
-// to the deck; zero when the hold is off.
+// to the deck; zero when the hold is off. capturing: the bound of capture (XyHoldParams).
 Vec3 XyHoldOffset(const XyHoldParams& p, double g_mps2, const HelicopterEstimate& est,
-                  const DeckState& deck);
+                  const DeckState& deck, bool capturing = false);
+
+// The helicopter's horizontal distance from the deck's anchor (m).
+double DistanceFromAnchor(const HelicopterEstimate& est, const DeckState& deck);
 
 }  // namespace tl
