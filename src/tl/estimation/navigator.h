@@ -30,10 +30,14 @@ struct NavigatorParams {
   // E14 and E15 solve nothing from a tether sample taken while the winch's load cell read
   // below this (N; 0: off): a slack tether is shorter than the rope paid out, which the
   // length sensor reads (the anchor placed that much farther down pulls the helicopter after
-  // it), and its two ends do not point at each other [decision: 1 N, twice the load cell's
-  // default noise, a tenth of the least tension commanded]. The load cell's latest sample
-  // at the length sample's arrival (E14) or at the tick it was measured (E15) decides.
-  double slack_tension_N = 1.0;
+  // it), and its two ends do not point at each other [decision: 3 N, six times the load
+  // cell's default noise (0.5 N), under a third of the least tension commanded. At 1 N, twice
+  // the noise, about 2% of a slack rope's samples read taut (paper-real, robust autopilot,
+  // seed 3: 42 of 2,006 slack ticks), and each lets E14 place the anchor by the paid-out
+  // length (0.19 m off on seed 6 at 0.8 s): 9 of robust-real's 20 measured elastic runs
+  // with the plan struck the deck at 1 N, none at 3 N]. The load cell's latest sample at the
+  // length sample's arrival (E14) or at the tick it was measured (E15) decides.
+  double slack_tension_N = 3.0;
   // The relative state from the tether (deck anchor minus helicopter CoM, N axes): the
   // cable gives r = R_NH (r_HC + l l_hat) to millimetres with no GNSS in it, so a Kalman
   // filter per axis on [r, r_dot] with the input a_deck - a_cmd (the deck filter's
