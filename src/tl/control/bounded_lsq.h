@@ -19,11 +19,14 @@ struct [[nodiscard]] BoxLsqResult {
   bool converged = false;  // false: iteration cap reached (x is feasible regardless)
 };
 
-// The active-set loop shared by both problems. Problem provides, for a mask of free
+// The active-set loop shared by the problems. Problem provides, for a mask of free
 // variables (bound[i] == 0) and the held values in x, SolveFree(bound, x) -> minimiser
-// over the free variables (held entries returned unchanged), and Gradient(x).
+// over the free variables (held entries returned unchanged), and Gradient(x). A problem
+// that keeps state across iterations (a factorisation) may also provide Start(bound, x)
+// (the first free set; false: it cannot be solved), Hold(i, x) (i has just met its bound,
+// at x[i]) and Release(i, x) (i has just been freed; false: it cannot be solved).
 template <int N, class Problem>
-BoxLsqResult ActiveSetBox(const Problem& prob, const Eigen::Matrix<double, N, 1>& lo,
+BoxLsqResult ActiveSetBox(Problem&& prob, const Eigen::Matrix<double, N, 1>& lo,
                           const Eigen::Matrix<double, N, 1>& hi, Eigen::Matrix<double, N, 1>* x,
                           int max_iterations) {
   using VecN = Eigen::Matrix<double, N, 1>;
@@ -34,6 +37,9 @@ BoxLsqResult ActiveSetBox(const Problem& prob, const Eigen::Matrix<double, N, 1>
     bound[i] = lo[i] >= hi[i] ? 2 : (*x)[i] <= lo[i] ? -1 : (*x)[i] >= hi[i] ? 1 : 0;
   }
   BoxLsqResult res;
+  if constexpr (requires { prob.Start(bound, *x); }) {
+    if (!prob.Start(bound, *x)) return res;
+  }
   for (res.iterations = 1; res.iterations <= max_iterations; ++res.iterations) {
     const VecN z = prob.SolveFree(bound, *x);
     // Step toward z, stopping at the first bound that a free variable meets.
@@ -56,6 +62,7 @@ BoxLsqResult ActiveSetBox(const Problem& prob, const Eigen::Matrix<double, N, 1>
     if (blocking >= 0) {
       (*x)[blocking] = z[blocking] > hi[blocking] ? hi[blocking] : lo[blocking];
       bound[blocking] = z[blocking] > hi[blocking] ? 1 : -1;
+      if constexpr (requires { prob.Hold(blocking, *x); }) prob.Hold(blocking, *x);
       continue;
     }
     // Free set optimal: release the held variable whose gradient points most inward.
@@ -75,6 +82,9 @@ BoxLsqResult ActiveSetBox(const Problem& prob, const Eigen::Matrix<double, N, 1>
       return res;
     }
     bound[release] = 0;
+    if constexpr (requires { prob.Release(release, *x); }) {
+      if (!prob.Release(release, *x)) return res;
+    }
   }
   res.iterations = max_iterations;
   return res;
@@ -113,107 +123,86 @@ BoxLsqResult SolveBoxLsq(const Eigen::Matrix<double, M, N>& A, const Eigen::Matr
   return ActiveSetBox<N>(DenseBoxLsq<M, N>{A, b}, lo, hi, x, max_iterations);
 }
 
-// Quadratic problem 1/2 x'Hx - b'x, H symmetric positive definite, by the same primal
-// active-set iteration as ActiveSetBox, with the free block's Cholesky factor kept from one
-// iteration to the next instead of refactored: a variable released appends a row to the
-// factor and one that meets its bound deletes its row, the triangle restored by Givens
-// rotations; each is O(n^2) where a refactorisation is O(n^3). Fixed-size storage.
+// Quadratic problem 1/2 x'Hx - b'x, H symmetric positive definite, with the free block's
+// Cholesky factor kept from one iteration to the next instead of refactored: a variable
+// released appends a row to the factor and one that meets its bound deletes its row, the
+// triangle restored by Givens rotations; each is O(n^2) where a refactorisation is O(n^3).
+// The held variables' part of the right side is kept too. Fixed-size storage.
 template <int N>
-class BoxQpSolver {
+class FactoredBoxQp {
  public:
   using VecN = Eigen::Matrix<double, N, 1>;
   using MatN = Eigen::Matrix<double, N, N>;
+  FactoredBoxQp(const MatN& H, const VecN& b) : H_(H), b_(b) {}
 
-  BoxLsqResult Solve(const MatN& H, const VecN& b, const VecN& lo, const VecN& hi, VecN* x,
-                     int max_iterations) {
-    // bound[i]: 0 free, -1 held at lo, +1 held at hi, 2 pinned (lo == hi).
-    *x = x->cwiseMax(lo).cwiseMin(hi);
-    for (int i = 0; i < N; ++i) {
-      bound_[i] = lo[i] >= hi[i] ? 2 : (*x)[i] <= lo[i] ? -1 : (*x)[i] >= hi[i] ? 1 : 0;
-    }
+  bool Start(const int* bound, const VecN& x) {
     nfree_ = 0;
-    rhs_ = b;
+    rhs_ = b_;
     for (int i = 0; i < N; ++i) {
-      if (bound_[i] == 0) {
+      if (bound[i] == 0) {
         free_[nfree_++] = i;
       } else {
-        rhs_ -= H.col(i) * (*x)[i];
+        rhs_ -= H_.col(i) * x[i];
       }
     }
-    BoxLsqResult res;
-    if (!Refactor(H)) return res;
-    for (res.iterations = 1; res.iterations <= max_iterations; ++res.iterations) {
-      const VecN z = SolveFree(*x);
-      // Step toward z, stopping at the first bound that a free variable meets.
-      double step = 1.0;
-      int blocking = -1;
-      for (int j = 0; j < nfree_; ++j) {
-        const int i = free_[j];
-        const double d = z[i] - (*x)[i];
-        if (z[i] > hi[i] && d > 0.0 && (hi[i] - (*x)[i]) / d < step) {
-          step = (hi[i] - (*x)[i]) / d;
-          blocking = j;
-        } else if (z[i] < lo[i] && d < 0.0 && (lo[i] - (*x)[i]) / d < step) {
-          step = (lo[i] - (*x)[i]) / d;
-          blocking = j;
-        }
-      }
-      for (int j = 0; j < nfree_; ++j) (*x)[free_[j]] += step * (z[free_[j]] - (*x)[free_[j]]);
-      if (blocking >= 0) {
-        const int i = free_[blocking];
-        (*x)[i] = z[i] > hi[i] ? hi[i] : lo[i];
-        bound_[i] = z[i] > hi[i] ? 1 : -1;
-        rhs_ -= H.col(i) * (*x)[i];
-        Remove(blocking);
-        continue;
-      }
-      // Free set optimal: release the held variable whose gradient points most inward.
-      const VecN g = H * *x - b;
-      const double tol = 1e-12 * (1.0 + g.cwiseAbs().maxCoeff());
-      int release = -1;
-      double worst = tol;
-      for (int i = 0; i < N; ++i) {
-        const double inward = bound_[i] == -1 ? -g[i] : bound_[i] == 1 ? g[i] : 0.0;
-        if (inward > worst) {
-          worst = inward;
-          release = i;
-        }
-      }
-      if (release < 0) {
-        res.converged = true;
-        return res;
-      }
-      bound_[release] = 0;
-      rhs_ += H.col(release) * (*x)[release];
-      if (!Append(H, release) && !Refactor(H)) return res;
-    }
-    res.iterations = max_iterations;
-    return res;
+    return Refactor();
   }
+  void Hold(int i, const VecN& x) {
+    rhs_ -= H_.col(i) * x[i];
+    int p = 0;
+    while (free_[p] != i) ++p;
+    Remove(p);
+  }
+  bool Release(int i, const VecN& x) {
+    rhs_ += H_.col(i) * x[i];
+    if (Append(i)) return true;
+    free_[nfree_++] = i;  // refactor the whole free set, i last
+    return Refactor();
+  }
+  // The minimiser over the free variables, the held ones at x: H_FF z_F = b_F - H_FB x_B
+  // (rhs_'s free entries) by the factor's two triangular solves.
+  VecN SolveFree(const int* /*bound*/, const VecN& x) const {
+    const int n = nfree_;
+    double y[N];
+    for (int j = 0; j < n; ++j) {
+      double v = rhs_[free_[j]];
+      for (int k = 0; k < j; ++k) v -= L_(j, k) * y[k];
+      y[j] = v / L_(j, j);
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      double v = y[j];
+      for (int k = j + 1; k < n; ++k) v -= L_(k, j) * y[k];
+      y[j] = v / L_(j, j);
+    }
+    VecN z = x;
+    for (int j = 0; j < n; ++j) z[free_[j]] = y[j];
+    return z;
+  }
+  VecN Gradient(const VecN& x) const { return H_ * x - b_; }
 
  private:
   // The free block's factor L L' = H_FF from scratch, in the order of free_. False if a
   // pivot is not positive (H not positive definite to working precision).
-  bool Refactor(const MatN& H) {
+  bool Refactor() {
     const int n = nfree_;
     nfree_ = 0;
     for (int j = 0; j < n; ++j) {
-      if (!Append(H, free_[j])) return false;
+      if (!Append(free_[j])) return false;
     }
     return true;
   }
   // Appends variable i as the factor's last row: L l = H_F,i, l_ii = sqrt(H_ii - l'l).
-  bool Append(const MatN& H, int i) {
+  bool Append(int i) {
     const int n = nfree_;
-    double d = H(i, i);
+    double d = H_(i, i);
     for (int j = 0; j < n; ++j) {
-      double v = H(free_[j], i);
+      double v = H_(free_[j], i);
       for (int k = 0; k < j; ++k) v -= L_(j, k) * L_(n, k);
       v /= L_(j, j);
       L_(n, j) = v;
       d -= v * v;
     }
-    if (!(d > 1e-14 * std::abs(H(i, i)))) return false;
+    if (!(d > 1e-14 * std::abs(H_(i, i)))) return false;
     L_(n, n) = std::sqrt(d);
     free_[n] = i;
     nfree_ = n + 1;
@@ -239,30 +228,12 @@ class BoxQpSolver {
     }
     nfree_ = n;
   }
-  // The minimiser over the free variables, the held ones at x: H_FF z_F = b_F - H_FB x_B
-  // (rhs_'s free entries) by the factor's two triangular solves.
-  VecN SolveFree(const VecN& x) const {
-    const int n = nfree_;
-    double y[N];
-    for (int j = 0; j < n; ++j) {
-      double v = rhs_[free_[j]];
-      for (int k = 0; k < j; ++k) v -= L_(j, k) * y[k];
-      y[j] = v / L_(j, j);
-    }
-    for (int j = n - 1; j >= 0; --j) {
-      double v = y[j];
-      for (int k = j + 1; k < n; ++k) v -= L_(k, j) * y[k];
-      y[j] = v / L_(j, j);
-    }
-    VecN z = x;
-    for (int j = 0; j < n; ++j) z[free_[j]] = y[j];
-    return z;
-  }
 
-  MatN L_;      // the free block's Cholesky factor, its leading nfree_ x nfree_
-  VecN rhs_;    // b - H_.B x_B: b less the held variables' part
+  const MatN& H_;
+  const VecN& b_;
+  MatN L_;       // the free block's Cholesky factor, its leading nfree_ x nfree_
+  VecN rhs_;     // b - H_.B x_B: b less the held variables' part
   int free_[N];  // the free variables, in the factor's order
-  int bound_[N];
   int nfree_ = 0;
 };
 
@@ -270,8 +241,7 @@ template <int N>
 BoxLsqResult SolveBoxQp(const Eigen::Matrix<double, N, N>& H, const Eigen::Matrix<double, N, 1>& b,
                         const Eigen::Matrix<double, N, 1>& lo, const Eigen::Matrix<double, N, 1>& hi,
                         Eigen::Matrix<double, N, 1>* x, int max_iterations = 4 * N + 4) {
-  BoxQpSolver<N> solver;
-  return solver.Solve(H, b, lo, hi, x, max_iterations);
+  return ActiveSetBox<N>(FactoredBoxQp<N>(H, b), lo, hi, x, max_iterations);
 }
 
 // Penalised problem. On a free set F the minimiser has the closed form
