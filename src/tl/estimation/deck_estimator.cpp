@@ -71,12 +71,16 @@ inline double& Component(DeckState* d, int c, int order) {
   return v[c % 3];
 }
 
-// Closed-form rotation of one oscillator q'' = -w^2 q over dt (dt may be negative).
-inline void RotateMode(double w, double dt, double* q, double* qd) {
-  const double c = std::cos(w * dt), s = std::sin(w * dt);
+// Rotation of one oscillator q'' = -w^2 q by the angle whose cosine and sine are c, s.
+inline void RotateModeBy(double w, double c, double s, double* q, double* qd) {
   const double q0 = *q, v0 = *qd;
   *q = c * q0 + s / w * v0;
   *qd = -w * s * q0 + c * v0;
+}
+
+// Closed-form rotation of one oscillator q'' = -w^2 q over dt (dt may be negative).
+inline void RotateMode(double w, double dt, double* q, double* qd) {
+  RotateModeBy(w, std::cos(w * dt), std::sin(w * dt), q, qd);
 }
 
 // Propagate mean and covariance of channel c over dt >= 0: P = F P F^T + Qd, with F the
@@ -380,35 +384,7 @@ DeckUpdateStatus DeckEstimator::Fuse(DeckChannel c, long long measured_tick, dou
 }
 
 bool DeckEstimator::Predict(long long tick, DeckState* out) const {
-  if (out == nullptr) return false;
-  std::array<double, kNumDeckChannels> val{}, rate{}, acc{};
-  bool all = true;
-  for (int c = 0; c < kNumDeckChannels; ++c) {
-    // Closed-form propagation of the mean: value, rate and acceleration of each mode.
-    const Channel& ch = ch_[c];
-    if (ch.fused == 0) {
-      all = false;
-      continue;
-    }
-    const double dt = (tick - ch.tick) * params_.tick_s;
-    val[c] = ch.x[0];
-    for (int i = 0; i < params_.num_modes; ++i) {
-      const double w = ch.x[Wi(i)];
-      double q = ch.x[Qi(i)], qd = ch.x[Qi(i) + 1];
-      RotateMode(w, dt, &q, &qd);
-      val[c] += q;
-      rate[c] += qd;
-      acc[c] -= w * w * q;
-    }
-  }
-  val[kDeckYaw] = WrapAngle(val[kDeckYaw]);
-  out->p_NS_N = Vec3(val[kDeckX], val[kDeckY], val[kDeckZ]);
-  out->v_NS_N = Vec3(rate[kDeckX], rate[kDeckY], rate[kDeckZ]);
-  out->a_NS_N = Vec3(acc[kDeckX], acc[kDeckY], acc[kDeckZ]);
-  out->euler_rad = Vec3(val[kDeckRoll], val[kDeckPitch], val[kDeckYaw]);
-  out->euler_rate_radps = Vec3(rate[kDeckRoll], rate[kDeckPitch], rate[kDeckYaw]);
-  out->euler_acc_radps2 = Vec3(acc[kDeckRoll], acc[kDeckPitch], acc[kDeckYaw]);
-  return all;
+  return PredictSeries(tick, 1, 1, out);
 }
 
 bool DeckEstimator::PredictSeries(long long tick0, long long step_ticks, int count, DeckState* out) const {
@@ -422,20 +398,17 @@ bool DeckEstimator::PredictSeries(long long tick0, long long step_ticks, int cou
       all = false;
       continue;
     }
-    // Each mode rotated to tick0 in closed form, then by the step's rotation.
+    // Each mode's value, rate and acceleration: rotated to tick0 in closed form, then by
+    // the step's rotation.
     const double dt = (tick0 - ch.tick) * params_.tick_s;
     for (int m = 0; m < count; ++m) Component(&out[m], c, 0) += ch.x[0];
     for (int i = 0; i < params_.num_modes; ++i) {
       const double w = ch.x[Wi(i)];
       double q = ch.x[Qi(i)], qd = ch.x[Qi(i) + 1];
       RotateMode(w, dt, &q, &qd);
-      const double cs = std::cos(w * h), sn = std::sin(w * h);
+      const double cs = count > 1 ? std::cos(w * h) : 1.0, sn = count > 1 ? std::sin(w * h) : 0.0;
       for (int m = 0; m < count; ++m) {
-        if (m > 0) {
-          const double q0 = q;
-          q = cs * q0 + sn / w * qd;
-          qd = -w * sn * q0 + cs * qd;
-        }
+        if (m > 0) RotateModeBy(w, cs, sn, &q, &qd);
         Component(&out[m], c, 0) += q;
         Component(&out[m], c, 1) += qd;
         Component(&out[m], c, 2) -= w * w * q;
