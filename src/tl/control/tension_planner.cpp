@@ -204,10 +204,13 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
   model.SetModel(params_, corr);
   for (int k = 0; k < kPlanKnots; ++k) {
     const size_t kk = static_cast<size_t>(k);
+    // The acceleration at substep i of this knot, on the deck predicted there.
     Vec2d a, dadF;
-    if (!model.Prepare(deck_pred_[static_cast<size_t>(k * n_sub)], est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
-      return false;
-    }
+    const auto accelerate = [&](long long i) {
+      return model.Prepare(deck_pred_[static_cast<size_t>(k * n_sub + i)], est.r_fb) &&
+             model.RelativeAcceleration(s, Fbar[k], &a, &dadF);
+    };
+    if (!accelerate(0)) return false;
     const Eigen::Matrix<double, 2, 4> A = model.Jacobian(s, Fbar[k]);
     Mat4 Ps = Mat4::Identity();
     Ps.topRightCorner<2, 2>() = hs * Eigen::Matrix2d::Identity();
@@ -216,11 +219,7 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
     Mat4 P = Mat4::Identity();
     Vec4d Gm = Vec4d::Zero();
     for (long long i = 0; i < n_sub; ++i) {
-      if (i > 0) {
-        if (!model.Prepare(deck_pred_[static_cast<size_t>(k * n_sub + i)], est.r_fb) || !model.RelativeAcceleration(s, Fbar[k], &a, &dadF)) {
-          return false;
-        }
-      }
+      if (i > 0 && !accelerate(i)) return false;
       P = Ps * P;
       Gm = Ps * Gm;
       Gm.head<2>() += 0.5 * hs * hs * dadF;
