@@ -676,11 +676,15 @@ void ReadController(YamlSection sec, Scenario* s) {
   att.Vector3("kd_per_s", &c.hlc.kd_att_per_s, Range::NonNegative(), "1/s", "E20 rate gains per Euler angle");
   att.Finish();
   YamlSection xy = sec.Child("xy_hold");
-  // In degrees, converted as (deg * pi) / 180 as it always was (outputs bit for bit).
-  double max_offset_deg = c.hlc.xy_hold.max_offset_rad * 180.0 / std::numbers::pi;
-  xy.Number("max_offset_deg", &max_offset_deg, Range::Closed(0.0, 30.0), "deg",
-            "x/y hold: bound on the attitude offset from the deck that steers x, y over the anchor (0: off)");
-  c.hlc.xy_hold.max_offset_rad = max_offset_deg * std::numbers::pi / 180.0;
+  // An angle key in degrees into its radian field, converted as (deg * pi) / 180 as the
+  // x/y hold's always was (outputs bit for bit).
+  const auto degrees = [](YamlSection& y, const char* key, double* rad, double max_deg, const char* what) {
+    double deg = *rad * 180.0 / std::numbers::pi;
+    y.Number(key, &deg, Range::Closed(0.0, max_deg), "deg", what);
+    *rad = deg * std::numbers::pi / 180.0;
+  };
+  degrees(xy, "max_offset_deg", &c.hlc.xy_hold.max_offset_rad, 30.0,
+          "x/y hold: bound on the attitude offset from the deck that steers x, y over the anchor (0: off)");
   xy.Number("kp_per_s2", &c.hlc.xy_hold.kp_per_s2, Range::NonNegative(), "1/s^2",
             "x/y hold: commanded x'' = -(kp e + kd e') relative to the anchor, within the bound");
   xy.Number("kd_per_s", &c.hlc.xy_hold.kd_per_s, Range::NonNegative(), "1/s", "x/y hold: velocity gain");
@@ -691,21 +695,17 @@ void ReadController(YamlSection sec, Scenario* s) {
   {
     YamlSection cap = xy.Child("capture");
     XyHoldParams& h = c.hlc.xy_hold;
-    double cap_deg = h.capture_offset_rad * 180.0 / std::numbers::pi;
-    cap.Number("max_offset_deg", &cap_deg, Range::Closed(0.0, 30.0), "deg",
-               "x/y hold capture: the bound the attitude offset grows to far from the anchor, when engaged "
-               "beyond near_m (0: off)");
-    h.capture_offset_rad = cap_deg * std::numbers::pi / 180.0;
+    degrees(cap, "max_offset_deg", &h.capture_offset_rad, 30.0,
+            "x/y hold capture: the bound the attitude offset grows to far from the anchor, when engaged "
+            "beyond near_m (0: off)");
     cap.Number("near_m", &h.capture_near_m, Range::NonNegative(), "m",
                "x/y hold capture: armed on engaging beyond it; the bound grows from it with the distance");
     cap.Number("ramp_m", &h.capture_ramp_m, Range::Positive(), "m",
                "x/y hold capture: the distance beyond near_m at which the bound reaches max_offset_deg");
     cap.Number("settle_s", &h.capture_settle_s, Range::NonNegative(), "s",
                "x/y hold capture: ends for good once within near_m this long");
-    double cap_att_deg = h.capture_attitude_rad * 180.0 / std::numbers::pi;
-    cap.Number("attitude_deg", &cap_att_deg, Range::Closed(0.0, 90.0), "deg",
-               "x/y hold capture: also armed on engaging off the deck's roll or pitch by more than this");
-    h.capture_attitude_rad = cap_att_deg * std::numbers::pi / 180.0;
+    degrees(cap, "attitude_deg", &h.capture_attitude_rad, 90.0,
+            "x/y hold capture: also armed on engaging off the deck's roll or pitch by more than this");
     for (const char* key : {"near_m", "ramp_m", "settle_s", "attitude_deg"}) {
       if (h.capture_offset_rad == 0.0 && cap.Has(key)) {
         cap.Warn(key, "has no effect: capture is off (max_offset_deg is 0)");
