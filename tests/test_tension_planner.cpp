@@ -33,6 +33,16 @@ DeckState SomeDeck() {
   return d;
 }
 
+// A random least-squares problem |A x - y|: each row's y (times y_scale), then its A.
+template <int M, int N>
+void RandomLsq(std::mt19937* gen, std::normal_distribution<double>* n01, double y_scale,
+               Eigen::Matrix<double, M, N>* A, Eigen::Matrix<double, M, 1>* y) {
+  for (int i = 0; i < M; ++i) {
+    (*y)[i] = y_scale * (*n01)(*gen);
+    for (int j = 0; j < N; ++j) (*A)(i, j) = (*n01)(*gen);
+  }
+}
+
 TEST(TensionPlanner, BoxQpIsTheBoxLeastSquaresOfTheSameProblem) {
   // 1/2 x'A'Ax - (A'y)'x is |Ax - y|^2 / 2 less a constant: both active-set solvers end at
   // its one minimiser in the box, here with bounds active on both sides.
@@ -42,10 +52,7 @@ TEST(TensionPlanner, BoxQpIsTheBoxLeastSquaresOfTheSameProblem) {
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::Matrix<double, M, N> A;
     Eigen::Matrix<double, M, 1> y;
-    for (int i = 0; i < M; ++i) {
-      y[i] = 3.0 * n01(gen);
-      for (int j = 0; j < N; ++j) A(i, j) = n01(gen);
-    }
+    RandomLsq<M, N>(&gen, &n01, 3.0, &A, &y);
     const Eigen::Matrix<double, N, 1> lo = Eigen::Matrix<double, N, 1>::Constant(-0.3);
     const Eigen::Matrix<double, N, 1> hi = Eigen::Matrix<double, N, 1>::Constant(0.4);
     Eigen::Matrix<double, N, 1> x_lsq = Eigen::Matrix<double, N, 1>::Zero(), x_qp = x_lsq;
@@ -71,10 +78,7 @@ TEST(TensionPlanner, BoxQpMeetsItsOptimalityConditionsAtThePlansSize) {
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::Matrix<double, M, N> A;
     Eigen::Matrix<double, M, 1> y;
-    for (int i = 0; i < M; ++i) {
-      y[i] = 4.0 * n01(gen);
-      for (int j = 0; j < N; ++j) A(i, j) = n01(gen);
-    }
+    RandomLsq<M, N>(&gen, &n01, 4.0, &A, &y);
     const Eigen::Matrix<double, N, 1> lo = Eigen::Matrix<double, N, 1>::Constant(-0.2);
     const Eigen::Matrix<double, N, 1> hi = Eigen::Matrix<double, N, 1>::Constant(0.3);
     Eigen::Matrix<double, N, 1> x_qp, x_lsq = Eigen::Matrix<double, N, 1>::Zero();
