@@ -241,6 +241,62 @@ TEST(TensionPlanner, ItsPlanIsNoWorseThanHoldingTheTensionInItsOwnModel) {
   EXPECT_GT(spread, 10.0);
 }
 
+TEST(TensionPlanner, PredictedAtIsTheStartThenTheKnotEndsAndLinearBetween) {
+  const Fed f = FedPaperDeck({});
+  TensionPlanner planner(f.s.controller, f.s.sim.dt_s);
+  Eigen::Vector4d p;
+  EXPECT_FALSE(planner.PredictedAt(f.tick, &p));  // no plan yet
+  const HelicopterEstimate est = OverTheAnchor(f, 0.3);
+  ASSERT_TRUE(planner.Plan(f.tick, est, f.deck, nullptr, 50.0));
+  const long long kt = planner.knot_ticks();
+  ASSERT_GE(kt, 2);
+  // At the plan's tick: its start, the estimate relative to the anchor.
+  DeckState d;
+  (void)f.deck.Predict(f.tick, &d);
+  ASSERT_TRUE(planner.PredictedAt(f.tick, &p));
+  EXPECT_EQ(p, Eigen::Vector4d(est.p_NH_N[0] - d.p_NS_N[0], est.p_NH_N[1] - d.p_NS_N[1],
+                               est.v_NH_N[0] - d.v_NS_N[0], est.v_NH_N[1] - d.v_NS_N[1]));
+  // At each knot's end its prediction, and a tick into the next knot on the line between.
+  for (int k = 0; k < kPlanKnots; ++k) {
+    ASSERT_TRUE(planner.PredictedAt(f.tick + (k + 1) * kt, &p));
+    EXPECT_LT((p - planner.predicted(k)).norm(), 1e-15) << "knot " << k;
+    if (k + 1 < kPlanKnots) {
+      ASSERT_TRUE(planner.PredictedAt(f.tick + (k + 1) * kt + 1, &p));
+      const Eigen::Vector4d line =
+          planner.predicted(k) + (planner.predicted(k + 1) - planner.predicted(k)) / static_cast<double>(kt);
+      EXPECT_LT((p - line).norm(), 1e-12) << "knot " << k;
+    }
+  }
+  // Outside the plan: nothing.
+  EXPECT_FALSE(planner.PredictedAt(f.tick - 1, &p));
+  EXPECT_FALSE(planner.PredictedAt(f.tick + kPlanKnots * kt + 1, &p));
+}
+
+TEST(TensionPlanner, StateGainStartsFromThePredictionMovedTowardTheEstimate) {
+  // Planned from 0.3 m off, then 10 ticks on from an estimate 0.1 m off in y: with gain g
+  // the second plan starts at pr + g (s - pr), pr the first plan's prediction for its tick;
+  // with gain 1 at s itself.
+  const Fed f = FedPaperDeck({});
+  const long long later = f.tick + 10;
+  DeckState d;
+  (void)f.deck.Predict(later, &d);
+  HelicopterEstimate now = OverTheAnchor(f, 0.0);
+  now.p_NH_N = d.p_NS_N + Vec3(0.0, 0.1, -f.s.controller.h_d_m);
+  now.v_NH_N = d.v_NS_N;
+  const Eigen::Vector4d s(0.0, 0.1, 0.0, 0.0);
+  for (const double g : {1.0, 0.5, 0.25}) {
+    TensionPlanner planner(f.s.controller, f.s.sim.dt_s);
+    ASSERT_TRUE(planner.Plan(f.tick, OverTheAnchor(f, 0.3), f.deck, nullptr, 50.0));
+    Eigen::Vector4d pr, start;
+    ASSERT_TRUE(planner.PredictedAt(later, &pr));
+    ASSERT_GT((pr - s).norm(), 0.1);  // the prediction and the estimate differ
+    ASSERT_TRUE(planner.Plan(later, now, f.deck, nullptr, 50.0, g));
+    ASSERT_TRUE(planner.PredictedAt(later, &start));
+    const Eigen::Vector4d expect = g == 1.0 ? s : Eigen::Vector4d(pr + g * (s - pr));
+    EXPECT_LT((start - expect).norm(), 1e-12) << "gain " << g;
+  }
+}
+
 TEST(TensionPlanner, ItsKeysAreValidatedByName) {
   const auto error = [](const std::vector<std::string>& sets) -> std::string {
     std::vector<std::string> all = {"controller.robust.tension_plan.enabled=true"};
@@ -260,6 +316,9 @@ TEST(TensionPlanner, ItsKeysAreValidatedByName) {
                 .find("weight_pref"),
             std::string::npos);
   EXPECT_NE(error({"controller.robust.tension_plan.weight_position=-1"}).find("weight_position"), std::string::npos);
+  EXPECT_NE(error({"controller.robust.tension_plan.state_gain=0"}).find("state_gain"), std::string::npos);
+  EXPECT_NE(error({"controller.robust.tension_plan.state_gain=1.5"}).find("state_gain"), std::string::npos);
+  EXPECT_EQ(error({"controller.robust.tension_plan.state_gain=1"}), "");
 }
 
 // max(|x|, |y|) relative to the anchor over t >= 4 s of paper-robust (m).
@@ -277,6 +336,29 @@ TEST(TensionPlanner, WithItPaperRobustsExcursionFalls) {
   const double without = Excursion({"controller.robust.tension_plan.enabled=false"});
   const double with = Excursion({"controller.robust.tension_plan.enabled=true"});
   EXPECT_LT(with, 0.85 * without) << with << " against " << without;
+}
+
+TEST(TensionPlanner, OnSensorsItsStateGainLowersTheExcursion) {
+  // paper-measured on the robust formulation with the plan, 20 s, noise x1, seeds 1001 ...
+  // 1020, state_gain 1 (the estimate) against the default 0.5. Measured 2026-12-17 over 100
+  // such seeds: max |y| falls by 1.05 cm on average and on 81 of them
+  // (studies/robust-plan-state-noise.yaml). Asserted on 20: the mean falls by >= 0.5 cm.
+  double sum_1 = 0.0, sum_half = 0.0;
+  constexpr int kSeeds = 20;
+  for (int i = 0; i < kSeeds; ++i) {
+    const std::string seed = "seed=" + std::to_string(1001 + i);
+    for (const double g : {1.0, 0.5}) {
+      const RunResult r = Simulate(LoadScenario("paper-measured", {"controller.hlc=robust",
+                                                                   "controller.robust.tension_plan.enabled=true",
+                                                                   "controller.robust.tension_plan.state_gain=" +
+                                                                       std::to_string(g),
+                                                                   seed}),
+                                   nullptr);
+      ASSERT_TRUE(r.ok) << r.reason;
+      (g == 1.0 ? sum_1 : sum_half) += r.settled.max_abs_y_rel_m;
+    }
+  }
+  EXPECT_LT(sum_half / kSeeds, sum_1 / kSeeds - 0.005) << sum_half / kSeeds << " against " << sum_1 / kSeeds;
 }
 
 }  // namespace

@@ -202,7 +202,10 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
         const DeckEstimator& de = nav_ ? nav_->deck() : *plan_deck_;
         const long long acts = in.tick + L;
         if (in.tick % replan_ticks_ == 0 || !planner_->planned()) {
-          (void)planner_->Plan(acts, flown_.heli, de, corr, held_.tension_N);
+          // On sensors from the last plan's prediction moved state_gain toward the
+          // navigator's estimate; in truth mode from the true state.
+          const double gain = nav_ ? params_.controller.hlc.robust.tension_plan.state_gain : 1.0;
+          (void)planner_->Plan(acts, flown_.heli, de, corr, held_.tension_N, gain);
         }
         const double F = planner_->TensionAt(acts);
         if (std::isfinite(F)) {

@@ -796,11 +796,14 @@ void ReadController(YamlSection sec, Scenario* s) {
   plan.Number("min_tension_N", &tp.min_tension_N, Range::NonNegative(), "N", "tension plan: its lowest tension");
   plan.Number("follow_weight", &tp.follow_weight, Range::NonNegative(), "1/(100 N)^2",
               "tension plan: the per-tick solve's weight on the planned tension (in place of weight_tension)");
+  plan.Number("state_gain", &tp.state_gain, Range::PositiveUpTo(1.0), "1",
+              "tension plan, measured sensors: it starts from its last prediction of the state now, moved this "
+              "fraction of the way to the navigator's estimate (1: the estimate)");
   // The plan's keys act only with it enabled, and only on the robust formulation.
   const bool robust = c.hlc.formulation == HlcFormulation::kRobust;
   if (!robust && plan.Has("enabled")) plan.Warn("enabled", "has no effect: controller.hlc is not robust");
   for (const char* k : {"horizon_s", "horizon_periods", "replan_s", "weight_position", "weight_velocity", "weight_rate",
-                        "weight_pref", "min_tension_N", "follow_weight"}) {
+                        "weight_pref", "min_tension_N", "follow_weight", "state_gain"}) {
     if (plan.Has(k) && (!robust || !tp.enabled)) {
       plan.Warn(k, !robust ? "has no effect: controller.hlc is not robust"
                            : "has no effect: controller.robust.tension_plan.enabled is false");

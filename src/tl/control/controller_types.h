@@ -89,7 +89,9 @@ struct SentCommand {
 // weight_velocity |v|^2 (per (m/s)^2) + weight_rate (per (100 N)^2 of change between knots)
 // + weight_pref (per (100 N)^2 from tension_pref_N); tension within [min_tension_N,
 // limits.tension_max_N]. The per-tick solve then prefers the plan's tension with
-// follow_weight (per (100 N)^2) in place of weight_tension.
+// follow_weight (per (100 N)^2) in place of weight_tension. On measured sensors the plan
+// starts from its last prediction of the state now, moved state_gain of the way to the
+// navigator's estimate (1: the estimate; truth mode always starts from the estimate).
 struct TensionPlanParams {
   bool enabled = false;
   double horizon_s = 2.4;
@@ -101,6 +103,7 @@ struct TensionPlanParams {
   double weight_pref = 1e-4;
   double min_tension_N = 10.0;
   double follow_weight = 10.0;
+  double state_gain = 0.5;
 };
 
 struct RobustParams {

@@ -144,6 +144,7 @@ TensionPlanner::TensionPlanner(const ControllerParams& params, double dt_s) : pa
     bad("min_tension_N", "must be within [limits.tension_min_N, limits.tension_max_N)");
   }
   if (!(t.horizon_periods >= 0.0) || !std::isfinite(t.horizon_periods)) bad("horizon_periods", "must be >= 0");
+  if (!(t.state_gain > 0.0 && t.state_gain <= 1.0)) bad("state_gain", "must be within (0, 1]");
   knot_ticks_ = KnotTicks(t.horizon_s);
   plan_N_.setConstant(params.hlc.tension_pref_N);
   for (auto& p : pred_) p.setZero();
@@ -165,8 +166,20 @@ double TensionPlanner::TensionAt(long long tick) const {
   return plan_N_[static_cast<int>(k)];
 }
 
+bool TensionPlanner::PredictedAt(long long tick, Vec4d* rel) const {
+  if (!planned_) return false;
+  const long long dt = tick - plan_tick_;
+  if (dt < 0 || dt > kPlanKnots * knot_ticks_) return false;
+  // Knot k ends at (k + 1) knot_ticks; "knot -1" is the start.
+  const long long k = dt / knot_ticks_;
+  const double f = static_cast<double>(dt - k * knot_ticks_) / static_cast<double>(knot_ticks_);
+  const Vec4d& a = k == 0 ? start_ : pred_[static_cast<size_t>(k - 1)];
+  *rel = k == kPlanKnots ? a : Vec4d(a + f * (pred_[static_cast<size_t>(k)] - a));
+  return true;
+}
+
 bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const DeckEstimator& deck,
-                          const ModelCorrection* corr, double tension_now_N) {
+                          const ModelCorrection* corr, double tension_now_N, double state_gain) {
   const TensionPlanParams& t = params_.hlc.robust.tension_plan;
   if (!deck.health(tick).healthy) return false;
   const double Fmin = t.min_tension_N, Fmax = params_.limits.tension_max_N;
@@ -200,6 +213,10 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
   const DeckState& d = deck_pred_[0];
   Vec4d s(est.p_NH_N[0] - d.p_NS_N[0], est.p_NH_N[1] - d.p_NS_N[1], est.v_NH_N[0] - d.v_NS_N[0],
           est.v_NH_N[1] - d.v_NS_N[1]);
+  // Or from the last plan's prediction of it, moved state_gain toward the estimate.
+  Vec4d predicted_now;
+  if (state_gain > 0.0 && state_gain < 1.0 && PredictedAt(tick, &predicted_now)) s = predicted_now + state_gain * (s - predicted_now);
+  const Vec4d s0 = s;
   TrackingModel model;
   model.SetModel(params_, corr);
   for (int k = 0; k < kPlanKnots; ++k) {
@@ -286,6 +303,7 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
   plan_tick_ = tick;
   knot_ticks_ = knot_ticks;
   planned_ = true;
+  start_ = s0;
 
   // The states the plan predicts at its knots' ends (linearised about the rollout).
   Vec4d ds = Vec4d::Zero();

@@ -11,7 +11,7 @@
 // tensions (one Gauss-Newton step a replan, warm-started from the last plan, shifted).
 // Inputs: the helicopter estimate (m, m/s in N), the deck estimator (its Predict), the
 // model's correction (may be null), the tension now held (N). Output: the planned tension
-// (N) at any tick. Plan and TensionAt allocate nothing and never throw.
+// (N) at any tick. Plan, TensionAt and PredictedAt allocate nothing and never throw.
 #pragma once
 
 #include <array>
@@ -76,15 +76,21 @@ class TensionPlanner {
   TensionPlanner(const ControllerParams& params, double dt_s);
 
   // Plans from `tick` on. False (the plan unchanged) when the deck estimator is not
-  // healthy or the linearisation is not finite.
+  // healthy or the linearisation is not finite. state_gain in (0, 1]: the plan starts from
+  // the last plan's prediction of the state at `tick` (PredictedAt) moved this fraction of
+  // the way to the state of est; 1 (or no prediction for `tick`) starts from est's.
   bool Plan(long long tick, const HelicopterEstimate& est, const DeckEstimator& deck, const ModelCorrection* corr,
-            double tension_now_N);
+            double tension_now_N, double state_gain = 1.0);
   // The planned tension at tick (N); NaN before the first plan or past its horizon.
   double TensionAt(long long tick) const;
   bool planned() const { return planned_; }
   // The relative state (x, y, x', y') the last plan predicts at the end of its knot k
   // (m, m/s in N; linearised about its rollout), and its knot's length (ticks).
   const Eigen::Vector4d& predicted(int k) const { return pred_[static_cast<size_t>(k)]; }
+  // The relative state the last plan predicts at `tick`: its start state at its first tick,
+  // predicted(k) at the end of knot k, linear between. False before the first plan or
+  // outside the last plan's horizon.
+  bool PredictedAt(long long tick, Eigen::Vector4d* rel) const;
   long long knot_ticks() const { return knot_ticks_; }
 
  private:
@@ -98,6 +104,7 @@ class TensionPlanner {
   long long plan_tick_ = 0;
   Eigen::Matrix<double, kPlanKnots, 1> plan_N_;
   std::array<Eigen::Vector4d, kPlanKnots> pred_;
+  Eigen::Vector4d start_ = Eigen::Vector4d::Zero();  // the last plan's start state
   // Scratch of Plan: the rollout's knot transitions (per u = F / 100 N) and its states.
   std::array<Eigen::Matrix4d, kPlanKnots> phi_;
   std::array<Eigen::Vector4d, kPlanKnots> gamma_, sbar_;
