@@ -2,8 +2,9 @@
 # Asks: on measured sensors at noise x1 and x2, does starting each plan from its last
 #   prediction of the state moved half way to the navigator's estimate
 #   (controller.robust.tension_plan.state_gain 0.5, the default) hold the bounds on more
-#   seeds than starting from the estimate itself (1, as before)? Seeds 1001 ... 1100, apart
-#   from robust-noise's, to measure the choice on seeds it was not made on.
+#   seeds than starting from the estimate itself (1, as before)?
+#   Campaign seed 2001: not robust-noise's (1), nor the trial's the gain was chosen on
+#   (1001); common_seeds: both gains fly the same 100 seeds (paired).
 # Case: paper-measured (20 s, default sensors through the navigator), controller.hlc robust,
 #   the tension plan on.
 # Size: 2 noise levels x 2 gains x 100 seeds = 400 runs.
@@ -20,7 +21,8 @@ vary:
   sensing.noise_scale: {grid: [1, 2]}
   controller.robust.tension_plan.state_gain: {grid: [1, 0.5]}
 seeds: 100
-seed: 1001
+common_seeds: true
+seed: 2001
 pass:
   max_abs_att_err_deg_phi: 1.0
   max_abs_att_err_deg_theta: 1.0

@@ -109,6 +109,27 @@ TEST(CampaignSpec, RunIDependsOnCampaignSeedAndIAlone) {
   EXPECT_EQ(Value(more.Plan(7), more, "helicopter.Xu"), Value(a.Plan(7), a, "helicopter.Xu"));
 }
 
+TEST(CampaignSpec, CommonSeedsGiveEveryGridPointTheSameSeedsAndDraws) {
+  // Two grid points of 5 seeds: with common_seeds run 5 + j is run j again but for the grid
+  // value (the scenario seed and the uniform draw); without, the second point draws anew.
+  const std::string body = "seeds: 5\nvary:\n  controller.h_d_m: {grid: [2.0, 2.5]}\n"
+                           "  helicopter.Xu: {uniform: [-0.1, -0.01]}\n";
+  const Campaign common = Make("common_seeds: true\n" + body), apart = Make(body), off = Make("common_seeds: false\n" + body);
+  for (long long j = 0; j < 5; ++j) {
+    EXPECT_EQ(common.Plan(5 + j).seed, common.Plan(j).seed) << j;
+    EXPECT_EQ(Value(common.Plan(5 + j), common, "helicopter.Xu"), Value(common.Plan(j), common, "helicopter.Xu"));
+    EXPECT_EQ(Value(common.Plan(5 + j), common, "controller.h_d_m"), 2.5);
+    EXPECT_EQ(Value(common.Plan(j), common, "controller.h_d_m"), 2.0);
+    EXPECT_NE(apart.Plan(5 + j).seed, apart.Plan(j).seed) << j;
+    // The first grid point is the same run either way, and false is the default.
+    EXPECT_EQ(common.Plan(j).overrides, apart.Plan(j).overrides);
+    EXPECT_EQ(off.Plan(5 + j).overrides, apart.Plan(5 + j).overrides);
+  }
+  EXPECT_NE(ErrorOf("common_seeds: yes please\n" + body).find("spec.yaml:1: common_seeds: expected true or false"),
+            std::string::npos)
+      << ErrorOf("common_seeds: yes please\n" + body);
+}
+
 TEST(CampaignSpec, DrawsFollowTheirDistributions) {
   const int n = 4000;
   const Campaign c = Make("seeds: 4000\nvary:\n  helicopter.Xu: {uniform: [-2, -1]}\n"

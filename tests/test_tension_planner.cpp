@@ -339,10 +339,11 @@ TEST(TensionPlanner, WithItPaperRobustsExcursionFalls) {
 }
 
 TEST(TensionPlanner, OnSensorsItsStateGainLowersTheExcursion) {
-  // paper-measured on the robust formulation with the plan, 20 s, noise x1, seeds 1001 ...
-  // 1020, state_gain 1 (the estimate) against the default 0.5. Measured 2026-12-17 over 100
-  // such seeds: max |y| falls by 1.05 cm on average and on 81 of them
-  // (studies/robust-plan-state-noise.yaml). Asserted on 20: the mean falls by >= 0.5 cm.
+  // paper-measured on the robust formulation with the plan, 20 s, noise x1, scenario seeds
+  // 1001 ... 1020, state_gain 1 (the estimate) against the default 0.5. Measured 2026-12-17
+  // over the 100 paired seeds of studies/robust-plan-state-noise.yaml: max |y| falls by
+  // 0.99 cm on average and on 82 of them. Asserted on these 20: the mean falls by >= 0.5 cm
+  // (measured 0.156 against 0.169 m).
   double sum_1 = 0.0, sum_half = 0.0;
   constexpr int kSeeds = 20;
   for (int i = 0; i < kSeeds; ++i) {

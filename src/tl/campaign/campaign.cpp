@@ -23,7 +23,7 @@
 namespace tl {
 namespace {
 
-constexpr const char* kTopKeys[] = {"name", "description", "base", "set", "vary", "seeds", "seed", "pass", "grid_mode"};
+constexpr const char* kTopKeys[] = {"name", "description", "base", "set", "vary", "seeds", "seed", "pass", "grid_mode", "common_seeds"};
 constexpr long long kMaxRuns = 100000000;  // 1e8 runs: far beyond any campaign, bounds the products
 constexpr size_t kMaxCheckedValues = 10000;  // distinct grid and choice values (each loads the base)
 
@@ -219,6 +219,12 @@ Campaign::Campaign(const std::string& spec_text, const std::string& file, const 
       fail(g, "grid_mode", "expected product or one_at_a_time");
     }
     one_at_a_time_ = g.Scalar() == "one_at_a_time";
+  }
+  if (const YAML::Node cs = root["common_seeds"]) {
+    if (!cs.IsScalar() || (cs.Scalar() != "true" && cs.Scalar() != "false")) {
+      fail(cs, "common_seeds", "expected true or false, got " + Quoted(cs.IsScalar() ? cs.Scalar() : FlowText(cs)));
+    }
+    common_seeds_ = cs.Scalar() == "true";
   }
 
   // 2. The base scenario: a built-in name or a file (relative to the spec).
@@ -543,7 +549,7 @@ RunPlan Campaign::Plan(long long run_index) const {
   for (size_t k = 0; k < vary_.size(); ++k) {
     const VaryEntry& e = vary_[k];
     if (e.dist == DistKind::kSameAs) continue;
-    Stream rng(seed_, run_index, e.key);
+    Stream rng(seed_, StreamIndex(run_index), e.key);
     const SpecItem* picked = nullptr;
     double x = 0.0;
     bool base_value = false;
@@ -619,7 +625,7 @@ RunPlan Campaign::Plan(long long run_index) const {
   for (const auto& c : cols) p.values.insert(p.values.end(), c.begin(), c.end());
 
   // The scenario's seed, drawn like the rest.
-  Stream seed_rng(seed_, run_index, "seed");
+  Stream seed_rng(seed_, StreamIndex(run_index), "seed");
   p.seed = seed_rng.Next() >> 33;  // [0, 2^31)
   p.overrides.push_back("seed=" + std::to_string(p.seed));
   return p;

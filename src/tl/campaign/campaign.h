@@ -1,7 +1,8 @@
 // A campaign: a sweep spec (docs/campaigns.md) turned into numbered runs. Run i is the
 // base scenario with the spec's `set` keys, the model pins, and the values drawn for i,
 // applied as --set overrides; its values and its scenario seed come from
-// (campaign seed, i) alone, so no result depends on scheduling.
+// (campaign seed, i) alone -- with common_seeds, from (campaign seed, i mod seeds) -- so no
+// result depends on scheduling.
 #pragma once
 
 #include <cstdint>
@@ -121,6 +122,10 @@ class Campaign {
   std::vector<VaryEntry> vary_;
   std::vector<size_t> grid_;   // indices into vary_ of the grid entries, in spec order
   bool one_at_a_time_ = false;
+  // common_seeds: run i draws as the first grid point's run i mod seeds does, so every grid
+  // point sees the same seeds and draws (common random numbers).
+  bool common_seeds_ = false;
+  long long StreamIndex(long long run_index) const { return common_seeds_ ? run_index % seeds_ : run_index; }
   long long grid_points_ = 1, seeds_ = 1, total_runs_ = 0;
   std::uint64_t seed_ = 1;
   std::vector<std::string> metric_columns_;
