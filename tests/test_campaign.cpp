@@ -114,7 +114,8 @@ TEST(CampaignSpec, CommonSeedsGiveEveryGridPointTheSameSeedsAndDraws) {
   // value (the scenario seed and the uniform draw); without, the second point draws anew.
   const std::string body = "seeds: 5\nvary:\n  controller.h_d_m: {grid: [2.0, 2.5]}\n"
                            "  helicopter.Xu: {uniform: [-0.1, -0.01]}\n";
-  const Campaign common = Make("common_seeds: true\n" + body), apart = Make(body), off = Make("common_seeds: false\n" + body);
+  const Campaign common = Make("common_seeds: true\n" + body), apart = Make(body);
+  const Campaign off = Make("common_seeds: false\n" + body);
   for (long long j = 0; j < 5; ++j) {
     EXPECT_EQ(common.Plan(5 + j).seed, common.Plan(j).seed) << j;
     EXPECT_EQ(Value(common.Plan(5 + j), common, "helicopter.Xu"), Value(common.Plan(j), common, "helicopter.Xu"));

@@ -215,7 +215,9 @@ bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const D
           est.v_NH_N[1] - d.v_NS_N[1]);
   // Or from the last plan's prediction of it, moved state_gain toward the estimate.
   Vec4d predicted_now;
-  if (state_gain > 0.0 && state_gain < 1.0 && PredictedAt(tick, &predicted_now)) s = predicted_now + state_gain * (s - predicted_now);
+  if (state_gain > 0.0 && state_gain < 1.0 && PredictedAt(tick, &predicted_now)) {
+    s = predicted_now + state_gain * (s - predicted_now);
+  }
   const Vec4d s0 = s;
   TrackingModel model;
   model.SetModel(params_, corr);
