@@ -4,7 +4,7 @@
 # runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures" (as is
 # test_stats.cpp, which draws with PLplot: fontconfig's leaks fail LeakSanitizer), and
 # test_golden.cpp (outputs bit for bit against tests/golden/), labelled "golden", and
-# test_envelope.cpp (the robust autopilot's shipped studies of issue 13's items 1, 3 and 5,
+# test_envelope.cpp (the robust autopilot's shipped studies of issue 13's items 1 to 6,
 # run whole against the envelope they measured), labelled "envelope".
 find_package(PNG REQUIRED)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

@@ -1,8 +1,8 @@
 // The robust autopilot's envelope (issue 13; CTest label "envelope"): the shipped studies
-// of items 1, 2, 3, 5 and 6 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
-// and -20, robust-deck-band.yaml, robust-noise.yaml, robust-recovery.yaml and
-// robust-recovery-attitude.yaml) are run whole, in process, on two threads: 1,138 runs,
-// about 10 s on this 2-core VM, most before and after (the tension plan or the x/y hold's
+// of items 1, 2, 3, 4, 5 and 6 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
+// and -20, robust-deck-band.yaml, robust-noise.yaml, robust-plan-state-noise.yaml and
+// robust-plan-state-latency.yaml, robust-recovery.yaml and robust-recovery-attitude.yaml)
+// are run whole, in process, on two threads: 1,938 runs, about 14 s on this 2-core VM, most before and after (the tension plan or the x/y hold's
 // capture off and on). Each test asserts the envelope those studies measured on 2026-12-17
 // (docs/robust.md, "What it measures") as a floor, so a change that loses any of it fails
 // here. Where the issue's bar is stricter and not yet met, the floor is today's count and
@@ -138,6 +138,29 @@ TEST(Envelope, Item5SensorNoise) {
   EXPECT_GE(at(true, 1, "pass"), 19) << "the plan: noise x1: every bound (the issue asks 20; z decides one)";
   EXPECT_GE(at(true, 2, "pass"), 14) << "the plan: noise x2: every bound (the issue asks 20)";
   EXPECT_GE(at(true, 4, kAtt + " <= 1"), 17) << "the plan: noise x4: attitude within 1 deg (the issue asks 20)";
+}
+
+// Items 5 and 4 on 100 paired seeds (common_seeds; campaign seed 2001): the tension plan's
+// start on sensors, controller.robust.tension_plan.state_gain 1 (before: the estimate) and
+// 0.5 (the default: the last plan's prediction moved half way to it), at noise x1 and x2
+// and at 20 and 40 ms of every latency, the measured bounds.
+TEST(Envelope, Items5And4WhereThePlanStartsOnSensors) {
+  const Study noise("robust-plan-state-noise"), latency("robust-plan-state-latency");
+  ASSERT_EQ(noise.total(), 400);
+  ASSERT_EQ(latency.total(), 400);
+  const auto gain = [](double g, const std::string& arm, const std::string& where) {
+    return std::string("\"controller.robust.tension_plan.state_gain\" = ") + (g == 1.0 ? "1" : "0.5") + " AND " + arm +
+           " AND " + where;
+  };
+  const std::string x1 = "\"sensing.noise_scale\" = 1", x2 = "\"sensing.noise_scale\" = 2";
+  const std::string l20 = "\"sensing.ahrs_euler.latency_s\" = 0.02", l40 = "\"sensing.ahrs_euler.latency_s\" = 0.04";
+  EXPECT_GE(noise.Count(gain(0.5, x1, "pass")), 93) << "state_gain 0.5: noise x1 (the issue asks every seed)";
+  EXPECT_GE(noise.Count(gain(0.5, x2, "pass")), 66) << "state_gain 0.5: noise x2 (the issue asks every seed)";
+  EXPECT_GE(latency.Count(gain(0.5, l20, "pass")), 88) << "state_gain 0.5: 20 ms (the issue asks every seed)";
+  EXPECT_GE(latency.Count(gain(0.5, l40, kAtt + " <= 1")), 90) << "state_gain 0.5: 40 ms, attitude within 1 deg";
+  // Against the estimate as the start, on the same seeds: 84 and 55 pass.
+  EXPECT_GE(noise.Count(gain(0.5, x1, "pass")), noise.Count(gain(1.0, x1, "pass")) + 5) << "noise x1: 0.5 against 1";
+  EXPECT_GE(noise.Count(gain(0.5, x2, "pass")), noise.Count(gain(1.0, x2, "pass")) + 5) << "noise x2: 0.5 against 1";
 }
 
 // Item 6: engaged 1, 2 or 3 m from the anchor in 8 directions, or 20 deg off the deck in
