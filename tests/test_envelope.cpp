@@ -2,8 +2,8 @@
 // of items 1, 2, 3, 4, 5 and 6 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
 // and -20, robust-deck-band.yaml, robust-noise.yaml, robust-plan-state-noise.yaml and
 // robust-plan-state-latency.yaml, robust-recovery.yaml and robust-recovery-attitude.yaml)
-// are run whole, in process, on two threads: 1,938 runs, about 14 s on this 2-core VM, most before and after (the tension plan or the x/y hold's
-// capture off and on). Each test asserts the envelope those studies measured on 2026-12-17
+// are run whole, in process, on two threads: 1,938 runs, about 14 s on this 2-core VM, most
+// before and after (the tension plan, its state_gain or the x/y hold's capture off and on). Each test asserts the envelope those studies measured on 2026-12-17
 // (docs/robust.md, "What it measures") as a floor, so a change that loses any of it fails
 // here. Where the issue's bar is stricter and not yet met, the floor is today's count and
 // the message says what the issue asks: the floors are raised as the autopilot improves,
