@@ -120,7 +120,8 @@ BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_measured, "paper-measured")
 // The truth plant's built-ins (issue 11), each over its own duration (paper-real: 120 s).
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_flapping, "paper-flapping")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, paper_winch, "paper-winch")->Unit(benchmark::kMillisecond)->UseRealTime();
-// The spectral deck (issue 12): the paper's autopilot on sensors over sea state 4, 300 s.
+// The spectral deck (issue 12): sea state 4 on sensors, 300 s, on the robust autopilot it
+// flies since 2026-12-17 and on the transient-aware one it flew before (issue 12's figure).
 BENCHMARK_CAPTURE(BM_Run20sNoOutput, sea_state_4, "sea-state-4")->Unit(benchmark::kMillisecond)->UseRealTime();
 // The robust autopilot (issue 13): paper-robust (60 s), without its tension plan, the same
 // case on the transient-aware formulation (the 2x-per-step budget), and with 20 ms of loop
@@ -136,6 +137,14 @@ BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_on_transient_aware, "paper-rob
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_latency_20ms, "paper-robust", "controller.latency_s=0.02")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunNoOutputSet, sea_state_4_on_transient_aware, "sea-state-4", "controller.hlc=transient_aware")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// paper-real's 120 s on the transient-aware autopilot it flew until 2026-12-17 (issue 11's
+// figure), against BM_RunIntegrator/paper_real/-4: the built-in as it runs, on the robust one.
+BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_real_on_transient_aware, "paper-real", "controller.hlc=transient_aware")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // The robust formulation on sensors (its sensor-age compensation: one RK4 step of the model
@@ -174,14 +183,14 @@ void BM_SpectralDeckAt(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_SpectralDeckAt);
-// paper-real is lost within seconds (README, "The truth plant"): its stops are lifted
+// paper-real was lost within seconds (README, "The truth plant"): its stops are lifted
 // here so that the 120 s are simulated, far from hover as they are, on RK4 at 4 ms (its
 // step before it took Dormand-Prince, which a helicopter tumbling on the rope takes to the
-// Euler singularity within the 120 s).
+// Euler singularity within the 120 s), on the transient-aware autopilot it flew then.
 void BM_RunPaperRealNoOutput(benchmark::State& st) {
   const tl::Scenario s = tl::LoadScenario(
       "paper-real", {"sim.max_att_err_deg=180", "sim.max_excursion_m=1e6", "sim.min_height_m=-1e6",
-                     "sim.plant_integrator=rk4", "sim.plant_substeps=5"});
+                     "sim.plant_integrator=rk4", "sim.plant_substeps=5", "controller.hlc=transient_aware"});
   for (auto _ : st) {
     const tl::RunResult r = tl::Simulate(s, nullptr);
     if (!r.ok) st.SkipWithError(r.reason.c_str());

@@ -1,9 +1,10 @@
-# The paper's case in gusty air: the paper's deck and autopilot on the default sensors
-# (as paper-measured), in a mean wind of 8 m/s from 30 deg off the bow with MIL-F-8785C
-# moderate turbulence (the 20 ft wind 30 kt) and a discrete 1-cos gust of 5 m/s from
-# port over 2 s at t = 60 s, for 120 s (docs/sea.md, "Wind").
+# The paper's case in gusty air: the paper's deck, the robust autopilot (issue 13: the
+# robust HLC and its tension plan; the transient-aware one until 2026-12-17) on the default
+# sensors, in a mean wind of 8 m/s from 30 deg off the bow with MIL-F-8785C moderate
+# turbulence (the 20 ft wind 30 kt) and a discrete 1-cos gust of 5 m/s from port over 2 s at
+# t = 60 s, for 120 s (docs/sea.md, "Wind").
 name: gusty
-description: paper case on default sensors in 8 m/s of wind, moderate turbulence and a 5 m/s 1-cos gust, 120 s
+description: paper case, robust autopilot, default sensors in 8 m/s of wind, moderate turbulence and a 5 m/s 1-cos gust, 120 s
 seed: 1
 sim:
   duration_s: 120
@@ -18,7 +19,7 @@ wind:
   gusts:
     - {start_s: 60, length_s: 2, amp_mps: [0, 5, 0]}
 controller:
-  hlc: transient_aware
+  hlc: robust        # the robust autopilot (issue 13; docs/robust.md)
   dt_llc_s: 0.02
   dt_hlc_s: 0.02
   h_d_m: 2.0
@@ -29,6 +30,9 @@ controller:
   attitude:
     kp_per_s2: [9, 9, 9]
     kd_per_s: [6, 6, 6]
+  robust:
+    tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
+      enabled: true
 sensing:
   mode: measured       # the sensors' defaults: README, Sensing
 estimation:

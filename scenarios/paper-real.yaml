@@ -1,8 +1,10 @@
-# The paper's case on everything the design left out: the flapping rotor and stabilizer
-# bar through servos, the elastic tether and its winch, the default sensors through the
-# navigator, and 20 ms from the sensors' sampling to the actuators, for 120 s.
+# The paper's case on everything the design left out: the flapping rotor and stabilizer bar
+# through servos, the elastic tether and its winch, the default sensors through the
+# navigator, and 20 ms from the sensors' sampling to the actuators, for 120 s, on the robust
+# autopilot (issue 13: the robust HLC with the rotor and servos modelled, and its tension
+# plan; the transient-aware one until 2026-12-17).
 name: paper-real
-description: paper case on the truth plant (flapping, servos, winch), measured, 20 ms latency, 120 s
+description: paper case on the truth plant (flapping, servos, winch), measured, 20 ms latency, robust autopilot, 120 s
 seed: 1
 plant:
   rotor: flapping
@@ -18,7 +20,7 @@ sim:
 ship:
   kind: paper
 controller:
-  hlc: transient_aware
+  hlc: robust        # the robust autopilot (issue 13; docs/robust.md)
   dt_llc_s: 0.02
   dt_hlc_s: 0.02
   latency_s: 0.02     # one step from sampling to the actuators
@@ -30,6 +32,9 @@ controller:
   attitude:
     kp_per_s2: [9, 9, 9]
     kd_per_s: [6, 6, 6]
+  robust:
+    tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
+      enabled: true
 sensing:
   mode: measured       # the sensors' defaults: README, Sensing
 estimation:

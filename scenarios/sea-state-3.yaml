@@ -1,10 +1,10 @@
-# The paper's autopilot (transient-aware HLC, x/y hold, default sensors through the
-# navigator) over a frigate's flight deck in sea state 3: Bales' North Atlantic Hs 0.88 m,
-# Tp 7.5 s, JONSWAP, waves 45 deg off the bow (ship.sea.direction_deg 135) at 5 m/s,
-# the anchor 45 m aft of and 4 m above the ship's centre of gravity, the air over the
-# deck still (docs/sea.md).
+# The robust autopilot (issue 13: the robust HLC and its tension plan, the x/y hold, default
+# sensors through the navigator; the paper's transient-aware one until 2026-12-17) over a
+# frigate's flight deck in sea state 3: Bales' North Atlantic Hs 0.88 m, Tp 7.5 s, JONSWAP,
+# waves 45 deg off the bow (ship.sea.direction_deg 135) at 5 m/s, the anchor 45 m aft of and
+# 4 m above the ship's centre of gravity, the air over the deck still (docs/sea.md).
 name: sea-state-3
-description: paper autopilot, measured, over a frigate's deck in sea state 3 (Hs 0.88 m, Tp 7.5 s), 300 s
+description: robust autopilot, measured, over a frigate's deck in sea state 3 (Hs 0.88 m, Tp 7.5 s), 300 s
 seed: 1
 sim:
   duration_s: 300
@@ -17,7 +17,7 @@ wind:                  # a true wind from astern at the ship's speed: still air 
   speed_mps: 5         # (the sea alone; the air's own effect is the built-in gusty's)
   from_deg: 180
 controller:
-  hlc: transient_aware
+  hlc: robust        # the robust autopilot (issue 13; docs/robust.md)
   dt_llc_s: 0.02
   dt_hlc_s: 0.02
   h_d_m: 2.0
@@ -28,6 +28,9 @@ controller:
   attitude:
     kp_per_s2: [9, 9, 9]
     kd_per_s: [6, 6, 6]
+  robust:
+    tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
+      enabled: true
 sensing:
   mode: measured       # the sensors' defaults: README, Sensing
 estimation:

@@ -4,7 +4,7 @@
 #   turbulence and a 5 m/s 1-cos gust from port at 60 s, on 20 seeds (each seed its own
 #   turbulence and sensor noise).
 # Case: the built-in gusty (120 s).
-# Size: 20 runs.
+# Size: 2 autopilots x 20 seeds = 40 runs.
 # Run:  build/tetherland sweep studies/gusty.yaml --db /tmp/gusty.sqlite --jobs 2
 #       build/tetherland stats /tmp/gusty.sqlite
 # Pass: the paper's bounds as the project states them for measured runs (README,
@@ -13,7 +13,11 @@
 
 name: gusty
 base: gusty
+vary:
+  # the autopilot the built-in flew until 2026-12-17, and the robust one it flies now
+  controller.hlc: {grid: [transient_aware, robust]}
 seeds: 20
+common_seeds: true   # both autopilots on the same seeds: the first arm's runs as before
 seed: 1
 pass:
   max_abs_att_err_deg_phi: 1.0

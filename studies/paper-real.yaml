@@ -3,7 +3,7 @@
 #   would fly: the flapping rotor and stabilizer bar through servos, the elastic tether
 #   and its winch, the default sensors through the navigator, 20 ms of loop latency?
 # Case: paper-real (120 s, measured), 20 seeds (the sensors' draws).
-# Size: 20 runs (about 70 ms each here).
+# Size: 2 autopilots x 20 seeds = 40 runs (about 70 ms each on the transient-aware one).
 # Run:  build/tetherland sweep studies/paper-real.yaml --db /tmp/paper-real.sqlite --jobs 2
 #       build/tetherland stats /tmp/paper-real.sqlite
 # Pass: the bounds the project states for measured runs (as latency.yaml): attitude
@@ -12,7 +12,11 @@
 
 name: paper-real
 base: paper-real
+vary:
+  # the autopilot the built-in flew until 2026-12-17, and the robust one it flies now
+  controller.hlc: {grid: [transient_aware, robust]}
 seeds: 20
+common_seeds: true   # both autopilots on the same seeds: the first arm's runs as before
 seed: 1
 pass:
   max_abs_att_err_deg_phi: 1.0

@@ -3,7 +3,7 @@
 #   zero-up-crossing period, summary deck.*) and whether today's autopilot holds the
 #   paper's bounds over it, on 20 seeds (each seed its own sea and its own sensor noise).
 # Case: the built-in sea-state-3 (measured sensors through the navigator, 300 s).
-# Size: 20 runs.
+# Size: 2 autopilots x 20 seeds = 40 runs.
 # Run:  build/tetherland sweep studies/sea-state-3.yaml --db /tmp/sea-state-3.sqlite --jobs 2
 #       build/tetherland stats /tmp/sea-state-3.sqlite
 # Pass: the paper's bounds as the project states them for measured runs (README,
@@ -12,7 +12,11 @@
 
 name: sea-state-3
 base: sea-state-3
+vary:
+  # the autopilot the built-in flew until 2026-12-17, and the robust one it flies now
+  controller.hlc: {grid: [transient_aware, robust]}
 seeds: 20
+common_seeds: true   # both autopilots on the same seeds: the first arm's runs as before
 seed: 1
 pass:
   max_abs_att_err_deg_phi: 1.0

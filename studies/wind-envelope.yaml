@@ -4,7 +4,8 @@
 #   steady wind is a force and a moment it does not know.
 # Case: gusty without its gust, 60 s: the mean wind 0 ... 8 m/s from 30 deg off the bow x
 #   turbulence none, light, moderate (MIL-F-8785C low altitude at 10 m); 5 seeds a point.
-# Size: 5 speeds x 3 turbulences x 5 seeds = 75 runs.
+# Size: 2 autopilots (transient-aware, as until 2026-12-17; robust) x 5 speeds x
+#   3 turbulences x 5 seeds = 150 runs.
 # Run:  build/tetherland sweep studies/wind-envelope.yaml --db /tmp/wind-envelope.sqlite --jobs 2
 #       build/tetherland stats /tmp/wind-envelope.sqlite --by wind.speed_mps --by wind.turbulence
 # Pass: the paper's bounds as the project states them for measured runs (README,
@@ -17,6 +18,7 @@ set:
   sim.duration_s: 60
   wind.gusts: []
 vary:
+  controller.hlc: {grid: [transient_aware, robust]}   # slowest: the first 75 runs as before
   wind.speed_mps: {grid: [0, 1, 2, 4, 8]}
   wind.turbulence: {grid: [none, light, moderate]}
 seeds: 5

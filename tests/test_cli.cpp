@@ -661,6 +661,18 @@ TEST_F(Cli, LinearizeRefusesAMeasuredScenarioWithItsReason) {
   EXPECT_EQ(Run({"linearize", "paper-measured", "--set", "sensing.mode=truth"}).rc, 0);
 }
 
+// The robust formulation's own states are not states of linearize's map: on paper-real its
+// hover drifts by 0.09 a period, and the CLI says the modes are not the loop's. On the
+// paper's stateless HLC the hover is a fixed point (drift 1e-14), and nothing is said.
+TEST_F(Cli, LinearizeWarnsWhereTheHoverIsNotAFixedPoint) {
+  const CliResult robust = Run({"linearize", "paper-real", "--set", "sensing.mode=truth"});
+  EXPECT_EQ(robust.rc, 0) << robust.err;
+  EXPECT_TRUE(Contains(robust.err, "not a fixed point") && Contains(robust.err, "controller.hlc robust")) << robust.err;
+  const CliResult paper = Run({"linearize", "paper"});
+  EXPECT_EQ(paper.rc, 0) << paper.err;
+  EXPECT_FALSE(Contains(paper.err, "fixed point")) << paper.err;
+}
+
 TEST_F(Cli, KeysListsEveryKeyWithItsUnit) {
   const CliResult r = Run({"keys", "sensing.ahrs_euler"});
   ASSERT_EQ(r.rc, 0) << r.err;

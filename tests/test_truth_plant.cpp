@@ -234,7 +234,9 @@ TEST(TruthPlant, LinearizeTakesTheTruthPlantsStatesAndTheCommandsInFlight) {
   // commands; the hover it linearises about is a fixed point of the loop to rounding; and
   // the plant alone's Jacobian holds the rotor's exact linear model (RotorLinearization),
   // to the central differences' rounding (1e-6 on entries of order 25 1/s).
-  tl::Scenario r = tl::LoadScenario("paper-real", {"sensing.mode=truth"});
+  // paper-real on the transient-aware HLC (its autopilot until 2026-12-17): the robust
+  // formulation's own states are not states of the map (the CLI warns of its drift).
+  tl::Scenario r = tl::LoadScenario("paper-real", {"sensing.mode=truth", "controller.hlc=transient_aware"});
   const tl::Linearization lin = tl::LinearizeClosedLoop(r);
   EXPECT_EQ(lin.states.size(), 13u + 4u + 3u + 4u + 5u);  // + one command in flight (20 ms)
   EXPECT_EQ(lin.states.back(), "cmd1_F");

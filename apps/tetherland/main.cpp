@@ -343,6 +343,18 @@ int Linearize(const std::string& scenario_arg, const std::vector<std::string>& s
   const tl::Linearization lin = tl::LinearizeClosedLoop(s);
   std::printf("closed loop about hover, static level deck, period %.3g s (fixed-point drift %.2g)\n",
               lin.period_s, lin.drift);
+  // A hover that the map does not hold: the autopilot's own states (the robust formulation's
+  // estimator, rotor and servo model and tension plan) are not states of the map, and start
+  // afresh each period. Say so: these modes are then not the loop's.
+  if (lin.drift > 1e-6) {
+    std::fprintf(stderr,
+                 "warning: %s: the hover is not a fixed point of the loop's map (drift %.2g): the autopilot's own "
+                 "states%s are not states of it and start afresh each period, so these modes are not the loop's\n",
+                 tl::OneLine(s.source).c_str(), lin.drift,
+                 s.controller.hlc.formulation == tl::HlcFormulation::kRobust
+                     ? " (controller.hlc robust: its model-error estimator, rotor and servo model, tension plan)"
+                     : "");
+  }
   std::printf("%12s %12s %10s %10s  %s\n", "Re(s) 1/s", "Im(s) rad/s", "|s| rad/s", "damping", "dominant states");
   const auto print_modes = [](const std::vector<tl::ClosedLoopMode>& modes) {
     for (const tl::ClosedLoopMode& m : modes) {
