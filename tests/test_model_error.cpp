@@ -1,8 +1,11 @@
 // The robust formulation's model-error estimator (issue 13): on a known constant
 // disturbance (a wind the autopilot's model does not know) it converges on the residual
 // accelerations the plant's model gives, and the autopilot then holds the attitude; on a
-// model whose effectiveness is off it identifies the ratios; its checks name their keys.
+// model whose effectiveness is off it identifies the ratios; its checks name their keys; in
+// a synthetic heave loop it keeps most of the loop's own estimate errors out of its fit.
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -109,6 +112,9 @@ TEST(ModelError, RefusesBadParametersNamingTheKeyAndSkipsNonFiniteSamples) {
   p = {};
   p.max_gain_error = 1.0;
   EXPECT_EQ(message(p, 0.02), "controller robust: max_gain_error: must lie in (0, 1)");
+  p = {};
+  p.translation_filter_hz = -1.0;
+  EXPECT_EQ(message(p, 0.02), "controller robust: translation_filter_hz: must be finite and >= 0");
   EXPECT_EQ(message(tl::RobustParams{}, 0.0), "controller robust: the tick must be > 0 s");
   EXPECT_EQ(message(tl::RobustParams{}, 0.02), "");
 
@@ -129,3 +135,69 @@ TEST(ModelError, RefusesBadParametersNamingTheKeyAndSkipsNonFiniteSamples) {
 }
 
 }  // namespace
+
+// A closed loop in heave, synthetic: the plant is the model itself (level, no body rates),
+// the tension stepping between 10 and 300 N every 0.2 s as the tension plan's does, and the
+// collective each tick the LLC's inversion (E16's z row at a = b = 0) of a PD law on the
+// estimated height and climb rate. Their errors are white but held for 5 ticks, as the
+// GNSS's 10 Hz fixes move the navigator's estimate. The model is exact, so the estimator
+// should find nothing; but the z axis's offset, rotor gain and cable gain along (g, 1, 1)
+// change its prediction only by the gain times the vertical acceleration (rotor + cable + g
+// is the acceleration), so the data see that direction almost only through the errors, and
+// the command answers the very estimate whose difference is the measured acceleration
+// (closed-loop identification): the fit is biased along it. Returns the z rotor gain after
+// 60 s; the other two move with it.
+double HeaveLoopRotorGain(const tl::RobustParams& p, unsigned seed) {
+  const tl::HelicopterParams m;
+  const double dt = 0.02, kp = 4.0, kd = 4.0, sigma_w_mps = 0.02, sigma_z_m = 0.002;
+  tl::ModelErrorEstimator e(m, p, dt);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const tl::Vec3 l_H = tl::Vec3::UnitZ();
+  double z = 0.0, w = 0.0, F = 50.0, err_z = 0.0, err_w = 0.0;
+  tl::Vec3 abc = tl::Vec3::Zero();
+  for (int k = 0; k < 3000; ++k) {
+    // The estimate, and the sample of the tick just ended under the command that acted.
+    if (k % 5 == 0) {
+      err_z = sigma_z_m * unit(rng);
+      err_w = sigma_w_mps * unit(rng);
+    }
+    tl::HelicopterEstimate est;
+    est.p_NH_N[2] = z + err_z;
+    est.v_NH_N[2] = w + err_w;
+    if (k > 0) (void)e.Update(est, l_H, abc, 0.0, F);
+    // The next command: the tension's step, and the collective of the PD law.
+    if (k % 10 == 0) F = (k / 10) % 2 == 0 ? 300.0 : 10.0;
+    const double a_cmd = -kp * est.p_NH_N[2] - kd * est.v_NH_N[2];
+    abc = tl::Vec3(0.0, 0.0, (a_cmd - m.g_mps2 - m.Zw * est.v_NH_N[2] - F / m.m) / m.Zcol);
+    // The plant (the model) over the tick, on the true climb rate.
+    const double a_true = m.g_mps2 + m.Zw * w + m.Zcol * abc[2] + F / m.m;
+    z += w * dt + 0.5 * a_true * dt * dt;
+    w += a_true * dt;
+  }
+  return e.estimate().force_rotor[2];
+}
+
+// Over 10 seeds, the estimator as it was (forgetting toward no information, the covariance
+// bounded by the prior's trace, no filter) puts the z rotor gain at 0.003-0.5 (its bound;
+// mean 0.20), and the defaults (stabilized forgetting and the 3 Hz translation filter) at
+// 0.005-0.12 (mean 0.056): the loop's own estimate errors mistaken for a 20% error in the
+// collective's effectiveness, against 6%. Neither alone does it: stabilized forgetting alone
+// holds the bound on seeds 1-3, the filter alone 0.15-0.5. Bounds: every seed at most 0.15
+// now, the mean at most a third of before's. (With the errors white tick to tick instead,
+// both are near the bound: that regime is not covered; docs/robust.md.)
+TEST(ModelError, ItsFilterAndStabilizedForgettingKeepMostOfTheLoopsOwnEstimateErrorsOutOfTheFit) {
+  tl::RobustParams before;
+  before.stabilized_forgetting = false;
+  before.translation_filter_hz = 0.0;
+  double sum_before = 0.0, sum_now = 0.0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const double old = std::abs(HeaveLoopRotorGain(before, seed));
+    const double now = std::abs(HeaveLoopRotorGain(tl::RobustParams{}, seed));
+    std::printf("seed %2u: |z rotor gain| before %.3f, now %.3f\n", seed, old, now);
+    EXPECT_LE(now, 0.15) << seed;
+    sum_before += old;
+    sum_now += now;
+  }
+  EXPECT_LE(sum_now, sum_before / 3.0);
+}

@@ -736,6 +736,12 @@ void ReadController(YamlSection sec, Scenario* s) {
              "robust: expected noise of one tick's acceleration residual");
   rob.Number("warmup_s", &r.warmup_s, Range::Closed(0.0, 1e6), "s",
              "robust: the correction acts after this long of samples");
+  rob.Boolean("stabilized_forgetting", &r.stabilized_forgetting,
+              "robust: the estimator's information forgets toward the prior's, so an unexcited direction keeps the "
+              "prior (false: toward none, the covariance bounded by the prior's trace)");
+  rob.Number("translation_filter_hz", &r.translation_filter_hz, Range::Closed(0.0, 1e3), "Hz",
+             "robust: a first-order low-pass of this corner on both sides of the estimator's translation regressions "
+             "(0: none)");
   rob.Boolean("compensate_latency", &r.compensate_latency,
               "robust: fly on the state predicted controller.latency_s ahead, through the corrected model "
               "under the commands in flight");
@@ -769,6 +775,7 @@ void ReadController(YamlSection sec, Scenario* s) {
   if (c.hlc.formulation != HlcFormulation::kRobust) {
     for (const char* k : {"memory_s", "max_gain_error", "max_force_offset_mps2", "max_moment_offset_radps2",
                           "prior_gain_sigma", "prior_offset_sigma", "noise_sigma", "warmup_s",
+                          "stabilized_forgetting", "translation_filter_hz",
                           "compensate_latency", "compensate_sensor_latency", "rotor_dynamics"}) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
     }

@@ -115,6 +115,16 @@ struct RobustParams {
   double prior_offset_sigma = 1.0;  // ... of an offset (m/s^2 or rad/s^2)
   double noise_sigma = 0.1;       // expected residual noise per sample (m/s^2 or rad/s^2)
   double warmup_s = 1.0;          // the correction is applied after this long of data
+  // Stabilized forgetting (Kulhavy and Zarrop): the information forgets toward the prior's,
+  // Lambda <- lambda Lambda + (1 - lambda) Lambda_0 + phi phi^T / r, so a direction the data
+  // do not excite returns to the prior rather than wandering. False: the information forgets
+  // toward zero, the covariance bounded by the prior's trace (the estimator until 2026-12-17).
+  bool stabilized_forgetting = true;
+  // A first-order low-pass of this corner (Hz) on both sides of each translation regression
+  // (the measured-minus-model acceleration and its regressors): the relation is linear, so it
+  // holds filtered, and the filter keeps out the differenced velocity's tick-to-tick noise,
+  // which the commands answer within a tick. 0: unfiltered (the estimator until 2026-12-17).
+  double translation_filter_hz = 3.0;
   // Latency compensation: the HLC and LLC fly on the state predicted to the tick their
   // command acts (tl/control/predictor.h), latency_ticks ahead.
   bool compensate_latency = true;

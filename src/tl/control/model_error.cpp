@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/Cholesky>
 
 #include "tl/common/rotation.h"
 
@@ -32,11 +35,16 @@ ModelErrorEstimator::ModelErrorEstimator(const HelicopterParams& model, const Ro
   if (!positive(p.prior_offset_sigma)) bad("prior_offset_sigma", "must be finite and > 0");
   if (!positive(p.noise_sigma)) bad("noise_sigma", "must be finite and > 0");
   if (!(std::isfinite(p.warmup_s) && p.warmup_s >= 0.0)) bad("warmup_s", "must be finite and >= 0");
+  if (!(std::isfinite(p.translation_filter_hz) && p.translation_filter_hz >= 0.0)) {
+    bad("translation_filter_hz", "must be finite and >= 0");
+  }
   if (!positive(dt_s)) throw std::invalid_argument("controller robust: the tick must be > 0 s");
   if (!(std::isfinite(model.m) && model.m > 0.0 && model.Ixx > 0.0 && model.Iyy > 0.0 && model.Izz > 0.0)) {
     throw std::invalid_argument("controller robust: model.m, Ixx, Iyy, Izz: must be > 0");
   }
   lambda_ = std::exp(-dt_s / p.memory_s);
+  const double corner_radps = 2.0 * std::numbers::pi * p.translation_filter_hz;
+  filter_gain_ = p.translation_filter_hz > 0.0 ? 1.0 - std::exp(-corner_radps * dt_s) : 1.0;
   const double gs = p.prior_gain_sigma, gb = p.max_gain_error;
   sigma_force_ = Eigen::Vector3d(p.prior_offset_sigma, gs, gs);
   sigma_moment_ = Eigen::Vector4d(p.prior_offset_sigma, gs, gs, gs);
@@ -79,9 +87,20 @@ template <int N>
 void ModelErrorEstimator::UpdateAxis(Axis<N>* a, const typename Axis<N>::Vec& phi, double y,
                                      const typename Axis<N>::Vec& sigma, const typename Axis<N>::Vec& bound) const {
   using Vec = typename Axis<N>::Vec;
-  // Scaled regressor (the parameters over their prior sigmas), innovation and gain.
+  // Scaled regressor (the parameters over their prior sigmas).
   const Vec phs = phi.cwiseProduct(sigma);
   const double r = params_.noise_sigma * params_.noise_sigma;
+  if (params_.stabilized_forgetting) {
+    // The information and its right-hand side forgotten toward the prior's (unit, zero mean),
+    // the parameters their solution, then projected on the bounds for use alone.
+    a->info = lambda_ * a->info + (1.0 - lambda_) * Eigen::Matrix<double, N, N>::Identity() +
+              phs * phs.transpose() / r;
+    a->info_theta = lambda_ * a->info_theta + phs * (y / r);
+    a->theta = a->info.ldlt().solve(a->info_theta);
+    for (int j = 0; j < N; ++j) a->theta[j] = std::clamp(a->theta[j], -bound[j] / sigma[j], bound[j] / sigma[j]);
+    return;
+  }
+  // Innovation and gain.
   const Vec Pphi = a->P * phs;
   const double s = r + phs.dot(Pphi);
   const Vec K = Pphi / s;
@@ -142,7 +161,16 @@ ModelErrorStatus ModelErrorEstimator::Update(const ModelErrorSample& f, const Mo
     const Eigen::Vector4d phi_m(1.0, 0.5 * (r0.moment_rotor[i] + r1.moment_rotor[i]),
                                 0.5 * (r0.moment_tail[i] + r1.moment_tail[i]),
                                 0.5 * (r0.moment_cable[i] + r1.moment_cable[i]));
-    UpdateAxis<3>(&force_[i], phi_f, y_force[i], sigma_force_, bound_force_);
+    // The translation's two sides low-passed alike (from the first interval's values on;
+    // unfiltered, taken as they are, to the bit).
+    Eigen::Vector4d xf;
+    xf << y_force[i], phi_f;
+    if (samples_ == 0 || filter_gain_ == 1.0) {
+      force_[i].filtered = xf;
+    } else {
+      force_[i].filtered += filter_gain_ * (xf - force_[i].filtered);
+    }
+    UpdateAxis<3>(&force_[i], force_[i].filtered.tail<3>(), force_[i].filtered[0], sigma_force_, bound_force_);
     UpdateAxis<4>(&moment_[i], phi_m, y_moment[i], sigma_moment_, bound_moment_);
     estimate_.force_offset_mps2[i] = force_[i].theta[0] * sigma_force_[0];
     estimate_.force_rotor[i] = force_[i].theta[1] * sigma_force_[1];

@@ -11,9 +11,15 @@
 // acceleration:
 //   translation (m/s^2):  R_mid^T (v_k - v_{k-1}) / dt - avg(R^T g + f_u + J [a b dcol] + F l_H / m)
 //   rotation (rad/s^2):   (w_k - w_{k-1}) / dt - avg(I^-1 (f_w + M [a b dcol] + r_HC x F l_H - w x I w))
-// by recursive least squares with exponential forgetting (lambda = exp(-dt / memory_s)),
-// priors on each parameter, the covariance bounded by the prior's (no wind-up while the
-// motion does not excite a direction) and the parameters projected on their bounds.
+// by recursive least squares with exponential forgetting (lambda = exp(-dt / memory_s)) and
+// priors on each parameter, the parameters projected on their bounds. The forgetting is
+// toward the prior's information (stabilized_forgetting), so that a direction the motion does
+// not excite keeps the prior (no wind-up, no wander), or else toward none with the covariance
+// bounded by the prior's trace. Both sides of each translation regression pass through one
+// first-order low-pass (translation_filter_hz) before it: the relation is linear in the
+// parameters, so it holds filtered, while the tick-to-tick noise of the differenced velocity
+// estimate, which the commands answer within a tick and so would bias the fit (closed-loop
+// identification), is kept out. The rotation differences the gyros' rates, far quieter.
 // Errors of the effectiveness (Lb, Ma, Xa, Yb, Zcol, Nped, Ncol), of the inertia and mass
 // (which scale the cable's part) and slowly varying residual forces and moments (wind
 // through Mu, Mv; an unknown trim) are all of this form.
@@ -74,7 +80,10 @@ class ModelErrorEstimator {
   struct Axis {
     using Vec = Eigen::Matrix<double, N, 1>;
     Vec theta = Vec::Zero();  // scaled: parameter / prior sigma
-    Eigen::Matrix<double, N, N> P = Eigen::Matrix<double, N, N>::Identity();
+    Eigen::Matrix<double, N, N> P = Eigen::Matrix<double, N, N>::Identity();     // covariance
+    Eigen::Matrix<double, N, N> info = Eigen::Matrix<double, N, N>::Identity();  // its inverse
+    Vec info_theta = Vec::Zero();  // info * theta before the projection (stabilized forgetting)
+    Eigen::Matrix<double, N + 1, 1> filtered = Eigen::Matrix<double, N + 1, 1>::Zero();  // [y, phi], low-passed
   };
   // What the model says at one end of the interval (body axes).
   struct Terms {
@@ -91,6 +100,7 @@ class ModelErrorEstimator {
   RobustParams params_;
   double dt_s_;
   double lambda_;
+  double filter_gain_;  // the translation low-pass's per-tick gain, 1 - exp(-2 pi f dt); 1: unfiltered
   Eigen::Vector3d sigma_force_, bound_force_;    // prior sigmas and bounds of [offset, rotor, cable]
   Eigen::Vector4d sigma_moment_, bound_moment_;  // ... of [offset, main rotor, tail rotor, cable]
   std::array<Axis<3>, 3> force_;
