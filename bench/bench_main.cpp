@@ -133,6 +133,12 @@ BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_without_plan, "paper-robust",
                   "controller.robust.tension_plan.enabled=false")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The estimator as it was until 2026-12-17 (no stabilized forgetting, no translation filter).
+void BM_RunPaperRobustEstimatorBefore(benchmark::State& st) {
+  RunNoOutput(st, tl::LoadScenario("paper-robust", {"controller.robust.stabilized_forgetting=false",
+                                                    "controller.robust.translation_filter_hz=0"}));
+}
+BENCHMARK(BM_RunPaperRobustEstimatorBefore)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_RunNoOutputSet, paper_robust_on_transient_aware, "paper-robust", "controller.hlc=transient_aware")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
