@@ -122,8 +122,9 @@ struct RobustParams {
   bool stabilized_forgetting = true;
   // A first-order low-pass of this corner (Hz) on both sides of each translation regression
   // (the measured-minus-model acceleration and its regressors): the relation is linear, so it
-  // holds filtered, and the filter keeps out the differenced velocity's tick-to-tick noise,
-  // which the commands answer within a tick. 0: unfiltered (the estimator until 2026-12-17).
+  // holds filtered, and the filter keeps most of the velocity estimate's steps at each GNSS
+  // fix out, which the commands answer within a tick. 0: unfiltered (the estimator until
+  // 2026-12-17).
   double translation_filter_hz = 3.0;
   // Latency compensation: the HLC and LLC fly on the state predicted to the tick their
   // command acts (tl/control/predictor.h), latency_ticks ahead.

@@ -17,9 +17,10 @@
 // not excite keeps the prior (no wind-up, no wander), or else toward none with the covariance
 // bounded by the prior's trace. Both sides of each translation regression pass through one
 // first-order low-pass (translation_filter_hz) before it: the relation is linear in the
-// parameters, so it holds filtered, while the tick-to-tick noise of the differenced velocity
-// estimate, which the commands answer within a tick and so would bias the fit (closed-loop
-// identification), is kept out. The rotation differences the gyros' rates, far quieter.
+// parameters, so it holds filtered, while the steps of the velocity estimate at each GNSS
+// fix, which the commands answer within a tick and so would bias the fit (closed-loop
+// identification; tests/test_model_error.cpp), are mostly kept out. The rotation
+// differences the gyros' rates, far quieter.
 // Errors of the effectiveness (Lb, Ma, Xa, Yb, Zcol, Nped, Ncol), of the inertia and mass
 // (which scale the cable's part) and slowly varying residual forces and moments (wind
 // through Mu, Mv; an unknown trim) are all of this form.
@@ -81,9 +82,12 @@ class ModelErrorEstimator {
     using Vec = Eigen::Matrix<double, N, 1>;
     Vec theta = Vec::Zero();  // scaled: parameter / prior sigma
     Eigen::Matrix<double, N, N> P = Eigen::Matrix<double, N, N>::Identity();     // covariance
-    Eigen::Matrix<double, N, N> info = Eigen::Matrix<double, N, N>::Identity();  // its inverse
-    Vec info_theta = Vec::Zero();  // info * theta before the projection (stabilized forgetting)
-    Eigen::Matrix<double, N + 1, 1> filtered = Eigen::Matrix<double, N + 1, 1>::Zero();  // [y, phi], low-passed
+    // Stabilized forgetting: the information (the covariance's inverse) and info * theta
+    // before the projection.
+    Eigen::Matrix<double, N, N> info = Eigen::Matrix<double, N, N>::Identity();
+    Vec info_theta = Vec::Zero();
+    // The translation axes: [y, phi] low-passed (translation_filter_hz).
+    Eigen::Matrix<double, N + 1, 1> filtered = Eigen::Matrix<double, N + 1, 1>::Zero();
   };
   // What the model says at one end of the interval (body axes).
   struct Terms {
