@@ -25,10 +25,16 @@ controller:
   weight_tension: 0.003
   weight_x_d: 1
   weight_y_d: 1
+  llc:                # the height at 8 rad/s, critically damped: the heave's acceleration estimate
+    kp_per_s2: [16, 16, 64]   # errs by 0.2 m/s^2 RMS, 3 cm at 25 s^-2 (docs/robust.md, "The sea")
+    kd_per_s: [8, 8, 16]
   attitude:
     kp_per_s2: [9, 9, 9]
     kd_per_s: [6, 6, 6]
+  xy_hold:            # the deck is nearly level at the anchor, so the tension cannot steer x, y:
+    max_offset_deg: 0.5   # up to 0.5 deg of attitude damps their slow mode (item 8 allows 1 deg)
   robust:
+    memory_s: 20      # the model-error estimator's memory over 3 deck periods, not 5 s (docs/robust.md, "The sea")
     tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
       enabled: true
 sensing:

@@ -2,10 +2,10 @@
 // of items 1, 2, 3, 4, 5, 6 and 8 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
 // and -20, robust-deck-band.yaml, robust-noise.yaml, robust-plan-state-noise.yaml and
 // robust-plan-state-latency.yaml, robust-estimator-noise, -latency and -sea,
-// robust-recovery.yaml and robust-recovery-attitude.yaml) are run whole, in process, on two
-// threads: 4,018 runs, about 30 s on this 2-core VM, most before and after (the tension
-// plan, its state_gain, the estimator's forgetting and filter or the x/y hold's capture off
-// and on). Each test asserts the envelope those studies measured on 2026-12-17
+// robust-recovery.yaml, robust-recovery-attitude.yaml, robust-sea-hold and robust-sea-memory)
+// are run whole, in process, on two threads: 4,218 runs, about 50 s on this 2-core VM, most
+// before and after (the tension plan, its state_gain, the estimator's forgetting and
+// filter, the x/y hold's capture, or the sea's hold, height gains and memory off and on). Each test asserts the envelope those studies measured on 2026-12-17
 // (docs/robust.md, "What it measures") as a floor, so a change that loses any of it fails
 // here. Where the issue's bar is stricter and not yet met, the floor is today's count and
 // the message says what the issue asks: the floors are raised as the autopilot improves,
@@ -224,6 +224,40 @@ TEST(Envelope, Item6Recovery) {
   EXPECT_EQ(attitudes.Count(capture(true, "pass")), 6) << "capture: every attitude back by 10 s";
   EXPECT_GE(offsets.Count(capture(false, "pass")), 8) << "no capture: offsets back by 10 s (the issue asks 24)";
   EXPECT_GE(attitudes.Count(capture(false, "pass")), 2) << "no capture: attitudes back by 10 s (the issue asks 6)";
+}
+
+// Item 8 over the sea: sea-state-4's x/y hold (0 before, 0.5 deg) and the LLC's height gains
+// (25 s^-2 and 10 s^-1 before, 64 and 16), each at both values on the same 20 seeds
+// (robust-sea-hold), and sea-state-3's estimator memory (5 s before, 20 s;
+// robust-sea-memory). The issue asks >= 95% within item 8's bounds on sea-state-4.
+TEST(Envelope, Item8TheSeaHoldGainsAndMemory) {
+  const Study hold("robust-sea-hold"), memory("robust-sea-memory");
+  ASSERT_EQ(hold.total(), 160);
+  ASSERT_EQ(memory.total(), 40);
+  const auto arm = [](double offset_deg, int kp, int kd, const std::string& where) {
+    return "\"controller.xy_hold.max_offset_deg\" = " + std::to_string(offset_deg) +
+           " AND \"controller.llc.kp_per_s2[2]\" = " + std::to_string(kp) + " AND \"controller.llc.kd_per_s[2]\" = " +
+           std::to_string(kd) + " AND " + where;
+  };
+  // The built-in as it flies now, and as it flew before (measured: 15 and 4 of 20).
+  EXPECT_EQ(hold.Count("status = 'ok'"), 160) << "a run diverged or stopped";
+  EXPECT_GE(hold.Count(arm(0.5, 64, 16, "pass")), 15) << "sea-state-4: item 8's bounds (the issue asks 95%)";
+  EXPECT_LE(hold.Count(arm(0.0, 25, 10, "pass")), 5) << "sea-state-4 before";
+  // The hold keeps x, y and the attitude (17 and 19 against 9 and 11 without it); the gains
+  // keep the height (19 against 12 at 25 s^-2).
+  EXPECT_GE(hold.Count(arm(0.5, 64, 16, "excursion_ratio <= 1.25")), 17) << "the hold: excursion_ratio";
+  EXPECT_LE(hold.Count(arm(0.0, 64, 16, "excursion_ratio <= 1.25")), 10) << "no hold: excursion_ratio";
+  EXPECT_GE(hold.Count(arm(0.5, 64, 16, kAtt + " <= 1")), 19) << "the hold: attitude within 1 deg";
+  EXPECT_LE(hold.Count(arm(0.0, 64, 16, kAtt + " <= 1")), 12) << "no hold: attitude within 1 deg";
+  EXPECT_GE(hold.Count(arm(0.5, 64, 16, "max_abs_z_err_m <= 0.03")), 19) << "64 s^-2: |z - z_d| within 3 cm";
+  EXPECT_LE(hold.Count(arm(0.5, 25, 10, "max_abs_z_err_m <= 0.03")), 13) << "25 s^-2: |z - z_d| within 3 cm";
+  // Sea state 3: the memory of 20 s passes 19 of 20 (14 at 5 s: the height and the yaw).
+  const auto mem = [](int s, const std::string& where) {
+    return "\"controller.robust.memory_s\" = " + std::to_string(s) + " AND " + where;
+  };
+  EXPECT_GE(memory.Count(mem(20, "pass")), 19) << "sea-state-3, 20 s: item 8's bounds (the issue asks 95%)";
+  EXPECT_LE(memory.Count(mem(5, "pass")), 15) << "sea-state-3, 5 s";
+  EXPECT_EQ(memory.Count(mem(20, "max_abs_z_err_m <= 0.03")), 20) << "sea-state-3, 20 s: the height";
 }
 
 }  // namespace
