@@ -29,9 +29,9 @@ controller:
   weight_tension: 0.003
   weight_x_d: 1
   weight_y_d: 1
-  attitude:
-    kp_per_s2: [9, 9, 9]
-    kd_per_s: [6, 6, 6]
+  attitude:           # the robust autopilot's attitude loop: 5 rad/s, critically damped, not the
+    kp_per_s2: [25, 25, 25]   # paper's 3 rad/s (9, 6) (docs/robust.md, "The attitude loop")
+    kd_per_s: [10, 10, 10]
   robust:
     tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
       enabled: true

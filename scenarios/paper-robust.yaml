@@ -1,7 +1,8 @@
 # The paper's case on the robust autopilot (issue 13): paper-long's transient-aware HLC and
 # x/y hold, over a model corrected in flight by the model-error estimator (controller.hlc
 # robust, controller.robust; docs/robust.md) and its tension planned over a deck period
-# (controller.robust.tension_plan; docs/robust.md, "The tension plan"), for 60 s.
+# (controller.robust.tension_plan; docs/robust.md, "The tension plan"), its attitude loop at
+# 5 rad/s rather than the paper's 3 (docs/robust.md, "The attitude loop"), for 60 s.
 name: paper-robust
 description: paper case on the robust autopilot (model corrected in flight), 60 s
 sim:
@@ -18,9 +19,9 @@ controller:
   weight_tension: 0.003
   weight_x_d: 1
   weight_y_d: 1
-  attitude:
-    kp_per_s2: [9, 9, 9]
-    kd_per_s: [6, 6, 6]
+  attitude:           # the robust autopilot's attitude loop: 5 rad/s, critically damped, not the
+    kp_per_s2: [25, 25, 25]   # paper's 3 rad/s (9, 6) (docs/robust.md, "The attitude loop")
+    kd_per_s: [10, 10, 10]
   xy_hold:
     max_offset_deg: 0.2
     kp_per_s2: 0.25

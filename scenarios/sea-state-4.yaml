@@ -28,9 +28,9 @@ controller:
   llc:                # the height at 8 rad/s, critically damped: the heave's acceleration estimate
     kp_per_s2: [16, 16, 64]   # errs by 0.2 m/s^2 RMS, 3 cm at 25 s^-2 (docs/robust.md, "The sea")
     kd_per_s: [8, 8, 16]
-  attitude:
-    kp_per_s2: [9, 9, 9]
-    kd_per_s: [6, 6, 6]
+  attitude:           # the robust autopilot's attitude loop: 5 rad/s, critically damped, not the
+    kp_per_s2: [25, 25, 25]   # paper's 3 rad/s (9, 6) (docs/robust.md, "The attitude loop")
+    kd_per_s: [10, 10, 10]
   xy_hold:            # the deck is nearly level at the anchor, so the tension cannot steer x, y:
     max_offset_deg: 0.5   # up to 0.5 deg of attitude damps their slow mode (item 8 allows 1 deg)
   robust:

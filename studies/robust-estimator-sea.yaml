@@ -4,9 +4,9 @@
 #   (false, 0) mistook the loop's own estimate errors for a 20-50% error of the collective's
 #   effectiveness and lost the height (docs/robust.md). Campaign seed 3001, common_seeds.
 # Case: sea-state-3 (measured, the tension plan on) as it was when this study was made: the
-#   height's gains, the x/y hold and the estimator's memory the built-in set since
-#   2026-12-17 (robust-sea-hold, robust-sea-memory) are set back here, so that this study
-#   measures the estimator's forgetting and filter alone.
+#   height's gains, the x/y hold, the estimator's memory and the attitude gains the
+#   built-in set since 2026-12-17 (robust-sea-hold, robust-sea-memory, robust-attitude) are
+#   set back here, so that this study measures the estimator's forgetting and filter alone.
 # Size: 2 x 2 estimator arms x 20 seeds = 80 runs.
 # Run:  build/tetherland sweep studies/robust-estimator-sea.yaml --db /tmp/robust-estimator-sea.sqlite --jobs 2
 #       build/tetherland stats /tmp/robust-estimator-sea.sqlite --by controller.robust.stabilized_forgetting --by controller.robust.translation_filter_hz
@@ -20,6 +20,8 @@ set:
   controller.llc.kd_per_s: [8, 8, 10]
   controller.xy_hold.max_offset_deg: 0
   controller.robust.memory_s: 5
+  controller.attitude.kp_per_s2: [9, 9, 9]
+  controller.attitude.kd_per_s: [6, 6, 6]
 vary:
   controller.robust.stabilized_forgetting: {grid: [false, true]}
   controller.robust.translation_filter_hz: {grid: [0, 3]}

@@ -3,7 +3,8 @@
 # Asks: which sensor's latency matters? Each sensor's latency_s over 0 ... 0.1 s (whole
 #   steps of sim.dt_s = 0.02 s) on its own, the other sensors at their defaults
 #   (grid_mode: one_at_a_time; the columns grid_key, grid_value name the moved sensor).
-# Case: paper-measured (20 s, default sensors through the navigator), controller.hlc robust.
+# Case: paper-measured (20 s, default sensors through the navigator), controller.hlc robust,
+#   its attitude gains 25 s^-2 and 10 s^-1 since 2026-12-17.
 # Size: 8 sensors x 5 latencies x 20 seeds = 800 runs.
 # Run:  build/tetherland sweep studies/robust-latency-per-sensor.yaml --db /tmp/robust-latency-per-sensor.sqlite --jobs 2
 #       build/tetherland stats /tmp/robust-latency-per-sensor.sqlite --by grid_key --by grid_value
@@ -18,6 +19,8 @@ name: robust-latency-per-sensor
 base: paper-measured
 set:
   controller.hlc: robust
+  controller.attitude.kp_per_s2: [25, 25, 25]   # the robust autopilot's attitude loop since 2026-12-17
+  controller.attitude.kd_per_s: [10, 10, 10]    # (docs/robust.md, "The attitude loop"); 9, 6 before
 grid_mode: one_at_a_time
 vary:
   sensing.gnss_position.latency_s: {grid: [0, 0.02, 0.04, 0.06, 0.1]}

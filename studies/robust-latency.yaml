@@ -4,7 +4,8 @@
 #   compensation (controller.robust.compensate_sensor_latency) and without? The issue
 #   asks 20 ms to pass and 50 ms to keep the attitude within 1 deg. (latency.yaml asks
 #   today's autopilot the sensors' part alone.)
-# Case: paper-measured (20 s, default sensors through the navigator), controller.hlc robust.
+# Case: paper-measured (20 s, default sensors through the navigator), controller.hlc robust,
+#   its attitude gains 25 s^-2 and 10 s^-1 since 2026-12-17.
 # Size: 6 latencies x 2 x the tension plan off and on x 20 seeds = 480 runs.
 # Run:  build/tetherland sweep studies/robust-latency.yaml --db /tmp/robust-latency.sqlite --jobs 2
 # Pass: the measured bounds: attitude <= 1 deg per axis, |z - z_d| <= 3 cm,
@@ -14,6 +15,8 @@ name: robust-latency
 base: paper-measured
 set:
   controller.hlc: robust
+  controller.attitude.kp_per_s2: [25, 25, 25]   # the robust autopilot's attitude loop since 2026-12-17
+  controller.attitude.kd_per_s: [10, 10, 10]    # (docs/robust.md, "The attitude loop"); 9, 6 before
 vary:
   sensing.ahrs_euler.latency_s: {grid: [0, 0.02, 0.04, 0.06, 0.08, 0.1]}
   sensing.gnss_position.latency_s: {same_as: sensing.ahrs_euler.latency_s}

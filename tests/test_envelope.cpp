@@ -2,16 +2,19 @@
 // of items 1, 2, 3, 4, 5, 6 and 8 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
 // and -20, robust-deck-band.yaml, robust-noise.yaml, robust-plan-state-noise.yaml and
 // robust-plan-state-latency.yaml, robust-estimator-noise, -latency and -sea,
-// robust-recovery.yaml, robust-recovery-attitude.yaml, robust-sea-hold and robust-sea-memory)
-// are run whole, in process, on two threads: 4,218 runs, about 50 s on this 2-core VM, most
-// before and after (the tension plan, its state_gain, the estimator's forgetting and
-// filter, the x/y hold's capture, or the sea's hold, height gains and memory off and on). Each test asserts the envelope those studies measured on 2026-12-17
-// (docs/robust.md, "What it measures") as a floor, so a change that loses any of it fails
-// here. Where the issue's bar is stricter and not yet met, the floor is today's count and
-// the message says what the issue asks: the floors are raised as the autopilot improves,
-// never lowered to let a change through. The one exception is recorded where it stands:
-// the estimator's forgetting and filter (robust-estimator-*) cost three floors a few runs
-// each while winning more on the same seeds, and each message says what it was.
+// robust-recovery.yaml, robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory,
+// robust-attitude and robust-latency-fine) are run whole, in process, on two threads: 5,578
+// runs, about 60 s on this 2-core VM. Most are before and after: the tension plan, its
+// state_gain, the estimator's forgetting and filter, the x/y hold's capture, the sea's hold,
+// height gains and memory, or the attitude loop's gains, each off and on. Each test asserts
+// the envelope those studies measured on 2026-12-17 (docs/robust.md, "What it measures") as
+// a floor, so a change that loses any of it fails here. Where the issue's bar is stricter
+// and not yet met, the floor is today's count and the message says what the issue asks:
+// the floors are raised as the autopilot improves, never lowered to let a change through.
+// The exceptions are recorded where they stand: the estimator's forgetting and filter
+// (robust-estimator-*) cost three floors a few runs each while winning more on the same
+// seeds, and the attitude loop's gains cost one (item 6 without capture, 8 -> 6); each
+// message says what it was.
 #include <string>
 
 #include <gtest/gtest.h>
@@ -83,10 +86,11 @@ TEST(Envelope, Item2AllPlantParametersAtOnce) {
   EXPECT_EQ(twenty.Count("status = 'ok'"), 400) << "+-20%: a run diverged or stopped";
   EXPECT_GE(ten.Count(Plan(true, "pass")), 190) << "+-10%, the plan: >= 95% of 200 pass";
   EXPECT_GE(twenty.Count(Plan(true, "pass")), 160) << "+-20%, the plan: >= 80% of 200 pass";
-  EXPECT_GE(twenty.Count(Plan(true, "pass")), 195) << "+-20%, the plan: 195 of 200 measured";
-  // Before the plan (the per-tick solve's tension): y decided.
-  EXPECT_GE(ten.Count(Plan(false, "pass")), 101) << "+-10%, no plan (the issue asks 190)";
-  EXPECT_GE(twenty.Count(Plan(false, "pass")), 41) << "+-20%, no plan (the issue asks 160)";
+  EXPECT_EQ(twenty.Count(Plan(true, "pass")), 200) << "+-20%, the plan: 200 of 200 measured (195 at the paper's attitude gains)";
+  // Before the plan (the per-tick solve's tension): y decided (101 and 41 at the paper's
+  // attitude gains, 9 and 6).
+  EXPECT_GE(ten.Count(Plan(false, "pass")), 118) << "+-10%, no plan (the issue asks 190)";
+  EXPECT_GE(twenty.Count(Plan(false, "pass")), 88) << "+-20%, no plan (the issue asks 160)";
 }
 
 // Item 3: the deck band, 5 deg of roll and pitch and 0.2 m of heave at one frequency from
@@ -102,17 +106,17 @@ TEST(Envelope, Item3DeckBand) {
       << "|z - z_d| within 1 cm up to 1 Hz (the issue asks 1.5 Hz too)";
   // Before the plan: the attitude holds away from the tethered pendulum's resonance
   // (0.15-0.3 Hz at 2 m, 0.2-0.4 Hz at 1 m) and below 1.5 Hz.
-  EXPECT_GE(s.Count(Plan(false, kAtt + " <= 0.5")), 13) << "no plan: attitude within 0.5 deg (the issue asks 24)";
+  EXPECT_GE(s.Count(Plan(false, kAtt + " <= 0.5")), 17) << "no plan: attitude within 0.5 deg (the issue asks 24; 13 at "
+                                                             "the paper's attitude gains)";
   EXPECT_EQ(s.Count(Plan(false, kAtt + " <= 0.5 AND " + band + " IN (0.07, 0.1, 0.5, 0.75, 1.0)")), 10)
       << "no plan: attitude within 0.5 deg at 0.07, 0.1, 0.5, 0.75 and 1 Hz, both heights";
-  EXPECT_GE(s.Count(Plan(false, "excursion_ratio <= 1.25")), 1) << "no plan: excursion_ratio <= 1.25 (the issue asks 24)";
-  // The plan: the attitude holds at 0.25 and 0.3 Hz at 2 m, at 0.225 and 0.4 Hz at 1 m as
-  // well (0.56 deg at 0.225 Hz at 2 m, 1.2 deg at 0.2 Hz).
-  EXPECT_GE(s.Count(Plan(true, kAtt + " <= 0.5")), 18) << "the plan: attitude within 0.5 deg (the issue asks 24)";
+  EXPECT_GE(s.Count(Plan(false, "excursion_ratio <= 1.25")), 2) << "no plan: excursion_ratio <= 1.25 (the issue asks 24)";
+  // The plan: the attitude holds at every frequency but 0.2 Hz at 2 m (2.2 deg) and 1.5 Hz
+  // (3.9 and 2.9 deg). At the paper's attitude gains it held in 18 (13 of these 16).
+  EXPECT_GE(s.Count(Plan(true, kAtt + " <= 0.5")), 21) << "the plan: attitude within 0.5 deg (the issue asks 24)";
   EXPECT_GE(s.Count(Plan(true, kAtt + " <= 0.5 AND " + band + " IN (0.07, 0.1, 0.225, 0.25, 0.3, 0.5, 0.75, 1.0)")),
-            13)
-      << "the plan: attitude within 0.5 deg at 0.07, 0.1, 0.5, 0.75 and 1 Hz, both heights, and at 0.25, 0.3 Hz at 2 m "
-         "and 0.225 Hz at 1 m";
+            16)
+      << "the plan: attitude within 0.5 deg at 0.07, 0.1, 0.225, 0.25, 0.3, 0.5, 0.75 and 1 Hz, both heights";
   EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 1.25")), 2) << "the plan: excursion_ratio <= 1.25 (the issue asks 24)";
   EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 2.0")), 11) << "the plan: excursion_ratio <= 2 (the issue asks 1.25)";
 }
@@ -132,22 +136,21 @@ TEST(Envelope, Item5SensorNoise) {
     const std::string arm = plan ? "the plan: " : "no plan: ";
     EXPECT_EQ(at(plan, 1, kAtt + " <= 1"), 20) << arm << "noise x1: attitude within 1 deg";
     EXPECT_EQ(at(plan, 2, kAtt + " <= 1"), 20) << arm << "noise x2: attitude within 1 deg";
-    EXPECT_GE(at(plan, 2, "max_abs_z_err_m <= 0.03"), 18) << arm << "noise x2: |z - z_d| within 3 cm (the issue asks 20)";
+    EXPECT_EQ(at(plan, 2, "max_abs_z_err_m <= 0.03"), 20) << arm << "noise x2: |z - z_d| within 3 cm";
+    EXPECT_EQ(at(plan, 4, kAtt + " <= 1"), 20) << arm << "noise x4: attitude within 1 deg (12 and 14 at the paper's "
+                                                       "attitude gains)";
   }
   EXPECT_EQ(at(false, 1, "max_abs_z_err_m <= 0.03 AND max_abs_x_rel_m <= 0.4"), 20) << "no plan: noise x1: z and x";
-  EXPECT_GE(at(false, 1, "pass"), 4) << "no plan: noise x1: every bound (the issue asks 20; y decides; 5 before the "
-                                       "estimator's forgetting and filter)";
-  EXPECT_GE(at(false, 2, "pass"), 3) << "no plan: noise x2: every bound (the issue asks 20)";
-  EXPECT_GE(at(false, 4, kAtt + " <= 1"), 12) << "no plan: noise x4: attitude within 1 deg (the issue asks 20)";
+  EXPECT_GE(at(false, 1, "pass"), 11) << "no plan: noise x1: every bound (the issue asks 20; y decides; 4 at the "
+                                        "paper's attitude gains)";
+  EXPECT_GE(at(false, 2, "pass"), 7) << "no plan: noise x2: every bound (the issue asks 20; 3 at the paper's gains)";
   EXPECT_EQ(at(true, 1, "max_abs_z_err_m <= 0.03"), 20) << "the plan: noise x1: |z - z_d| within 3 cm";
-  EXPECT_GE(at(true, 1, "max_abs_x_rel_m <= 0.4 AND max_abs_y_rel_m <= 0.2"), 19)
-      << "the plan: noise x1: x and y (the issue asks 20; 20 before the estimator's forgetting and filter, when the "
-         "height failed one)";
-  EXPECT_GE(at(true, 1, "pass"), 19) << "the plan: noise x1: every bound (the issue asks 20; y decides one)";
-  EXPECT_GE(at(true, 2, "pass"), 14) << "the plan: noise x2: every bound (the issue asks 20)";
-  EXPECT_GE(at(true, 4, kAtt + " <= 1"), 14)
-      << "the plan: noise x4: attitude within 1 deg (the issue asks 20; 17 before the estimator's forgetting and "
-         "filter, robust-estimator-noise's 71 of 100 against 67)";
+  EXPECT_EQ(at(true, 1, "max_abs_x_rel_m <= 0.4 AND max_abs_y_rel_m <= 0.2"), 20) << "the plan: noise x1: x and y";
+  // The issue's item 5, met since the robust built-ins' attitude gains (25, 10; 19 and 14
+  // at the paper's 9 and 6).
+  EXPECT_EQ(at(true, 1, "pass"), 20) << "the plan: noise x1: every bound on every seed";
+  EXPECT_EQ(at(true, 2, "pass"), 20) << "the plan: noise x2: every bound on every seed";
+  EXPECT_GE(at(true, 4, "pass"), 6) << "the plan: noise x4: every bound (the issue asks the attitude only)";
 }
 
 // Items 5 and 4 on 100 paired seeds (common_seeds; campaign seed 2001): the tension plan's
@@ -210,6 +213,47 @@ TEST(Envelope, Items5And4And8TheEstimatorsForgettingAndFilter) {
   EXPECT_GE(sea.Count(arm(true, "pass")), 4) << "sea-state-3: item 8's bounds (the issue asks 95%)";
 }
 
+// Items 5 and 4 on the attitude loop's gains: paper-measured on the robust autopilot with
+// its plan, kp 9 or 25 s^-2 and kd 6 or 10 s^-1 (the paper's, and the robust built-ins'
+// since 2026-12-17), at noise x1, x2, x4 and every latency at 0, 20, 40, 60 ms, on the
+// same 20 seeds (robust-attitude). The issue asks noise x1 and x2 and 20 ms to pass on
+// every seed, and x4 and 50 ms to keep the attitude within 1 deg.
+TEST(Envelope, Items5And4TheAttitudeLoop) {
+  const Study s("robust-attitude");
+  ASSERT_EQ(s.total(), 960);
+  const auto at = [&](int kp, int kd, int noise, double latency_s, const std::string& where) {
+    return s.Count("\"controller.attitude.kp_per_s2[0]\" = " + std::to_string(kp) +
+                   " AND \"controller.attitude.kd_per_s[0]\" = " + std::to_string(kd) +
+                   " AND \"sensing.noise_scale\" = " + std::to_string(noise) +
+                   " AND \"controller.latency_s\" = " + std::to_string(latency_s) + " AND " + where);
+  };
+  const std::string ok_att = "status = 'ok' AND " + kAtt + " <= 1";
+  // The built-ins' gains: items 5 and 4 met on these seeds but 50 ms.
+  EXPECT_EQ(at(25, 10, 1, 0.0, "pass"), 20) << "noise x1";
+  EXPECT_EQ(at(25, 10, 2, 0.0, "pass"), 20) << "noise x2";
+  EXPECT_EQ(at(25, 10, 4, 0.0, ok_att), 20) << "noise x4: attitude within 1 deg";
+  EXPECT_EQ(at(25, 10, 1, 0.02, "pass"), 20) << "20 ms";
+  EXPECT_EQ(at(25, 10, 1, 0.04, "pass"), 20) << "40 ms";
+  EXPECT_GE(at(25, 10, 1, 0.06, ok_att), 10) << "60 ms: attitude within 1 deg (the issue asks 50 ms on every seed)";
+  // Against the paper's gains on the same seeds (measured 16, 17, 13 and 1).
+  EXPECT_LE(at(9, 6, 2, 0.0, "pass"), 16) << "the paper's gains: noise x2";
+  EXPECT_LE(at(9, 6, 4, 0.0, ok_att), 17) << "the paper's gains: noise x4, attitude";
+  EXPECT_LE(at(9, 6, 1, 0.04, "pass"), 13) << "the paper's gains: 40 ms";
+  EXPECT_LE(at(9, 6, 1, 0.06, ok_att), 2) << "the paper's gains: 60 ms, attitude";
+  // 50 ms, at a 10 ms tick (robust-latency-fine): within 1 deg on 19 of 20 (worst 1.01 deg),
+  // against 8 at the paper's gains.
+  const Study fine("robust-latency-fine");
+  ASSERT_EQ(fine.total(), 400);
+  const auto fine_at = [&](int kp, int kd, double latency_s, const std::string& where) {
+    return fine.Count("\"controller.attitude.kp_per_s2[0]\" = " + std::to_string(kp) +
+                      " AND \"controller.attitude.kd_per_s[0]\" = " + std::to_string(kd) +
+                      " AND \"controller.latency_s\" = " + std::to_string(latency_s) + " AND " + where);
+  };
+  EXPECT_EQ(fine_at(25, 10, 0.04, "pass"), 20) << "10 ms tick, 40 ms";
+  EXPECT_GE(fine_at(25, 10, 0.05, ok_att), 19) << "10 ms tick, 50 ms: attitude within 1 deg (the issue asks 20)";
+  EXPECT_LE(fine_at(9, 6, 0.05, ok_att), 8) << "the paper's gains, 10 ms tick, 50 ms: attitude";
+}
+
 // Item 6: engaged 1, 2 or 3 m from the anchor in 8 directions, or 20 deg off the deck in
 // each axis (either sign), paper-robust back within the paper's bounds over t >= 10 s: the
 // x/y hold's capture off (before) and on (paper-robust's 8 deg). The issue asks every case.
@@ -222,8 +266,10 @@ TEST(Envelope, Item6Recovery) {
   };
   EXPECT_EQ(offsets.Count(capture(true, "pass")), 24) << "capture: every offset back by 10 s";
   EXPECT_EQ(attitudes.Count(capture(true, "pass")), 6) << "capture: every attitude back by 10 s";
-  EXPECT_GE(offsets.Count(capture(false, "pass")), 8) << "no capture: offsets back by 10 s (the issue asks 24)";
-  EXPECT_GE(attitudes.Count(capture(false, "pass")), 2) << "no capture: attitudes back by 10 s (the issue asks 6)";
+  EXPECT_GE(offsets.Count(capture(false, "pass")), 6)
+      << "no capture: offsets back by 10 s (the issue asks 24; 8 at the paper's attitude gains, 9 and 6)";
+  EXPECT_EQ(attitudes.Count(capture(false, "pass")), 6)
+      << "no capture: attitudes back by 10 s (2 at the paper's attitude gains)";
 }
 
 // Item 8 over the sea: sea-state-4's x/y hold (0 before, 0.5 deg) and the LLC's height gains
@@ -239,24 +285,24 @@ TEST(Envelope, Item8TheSeaHoldGainsAndMemory) {
            " AND \"controller.llc.kp_per_s2[2]\" = " + std::to_string(kp) + " AND \"controller.llc.kd_per_s[2]\" = " +
            std::to_string(kd) + " AND " + where;
   };
-  // The built-in as it flies now, and as it flew before (measured: 15 and 4 of 20).
+  // The built-in as it flies now, and as it flew before (measured: 19 and 5 of 20; 15 and 4
+  // at the paper's attitude gains).
   EXPECT_EQ(hold.Count("status = 'ok'"), 160) << "a run diverged or stopped";
-  EXPECT_GE(hold.Count(arm(0.5, 64, 16, "pass")), 15) << "sea-state-4: item 8's bounds (the issue asks 95%)";
-  EXPECT_LE(hold.Count(arm(0.0, 25, 10, "pass")), 5) << "sea-state-4 before";
-  // The hold keeps x, y and the attitude (17 and 19 against 9 and 11 without it); the gains
-  // keep the height (19 against 12 at 25 s^-2).
-  EXPECT_GE(hold.Count(arm(0.5, 64, 16, "excursion_ratio <= 1.25")), 17) << "the hold: excursion_ratio";
+  EXPECT_GE(hold.Count(arm(0.5, 64, 16, "pass")), 19) << "sea-state-4: item 8's bounds on >= 95%";
+  EXPECT_LE(hold.Count(arm(0.0, 25, 10, "pass")), 6) << "sea-state-4 before";
+  // The hold keeps x and y (20 against 9 without it); the gains keep the height (19 against
+  // 12 at 25 s^-2).
+  EXPECT_EQ(hold.Count(arm(0.5, 64, 16, "excursion_ratio <= 1.25")), 20) << "the hold: excursion_ratio";
   EXPECT_LE(hold.Count(arm(0.0, 64, 16, "excursion_ratio <= 1.25")), 10) << "no hold: excursion_ratio";
-  EXPECT_GE(hold.Count(arm(0.5, 64, 16, kAtt + " <= 1")), 19) << "the hold: attitude within 1 deg";
-  EXPECT_LE(hold.Count(arm(0.0, 64, 16, kAtt + " <= 1")), 12) << "no hold: attitude within 1 deg";
+  EXPECT_EQ(hold.Count(arm(0.5, 64, 16, kAtt + " <= 1")), 20) << "the hold: attitude within 1 deg";
   EXPECT_GE(hold.Count(arm(0.5, 64, 16, "max_abs_z_err_m <= 0.03")), 19) << "64 s^-2: |z - z_d| within 3 cm";
   EXPECT_LE(hold.Count(arm(0.5, 25, 10, "max_abs_z_err_m <= 0.03")), 13) << "25 s^-2: |z - z_d| within 3 cm";
-  // Sea state 3: the memory of 20 s passes 19 of 20 (14 at 5 s: the height and the yaw).
+  // Sea state 3: the memory of 20 s passes 20 of 20 (12 at 5 s: the height and the yaw).
   const auto mem = [](int s, const std::string& where) {
     return "\"controller.robust.memory_s\" = " + std::to_string(s) + " AND " + where;
   };
-  EXPECT_GE(memory.Count(mem(20, "pass")), 19) << "sea-state-3, 20 s: item 8's bounds (the issue asks 95%)";
-  EXPECT_LE(memory.Count(mem(5, "pass")), 15) << "sea-state-3, 5 s";
+  EXPECT_EQ(memory.Count(mem(20, "pass")), 20) << "sea-state-3, 20 s: item 8's bounds";
+  EXPECT_LE(memory.Count(mem(5, "pass")), 14) << "sea-state-3, 5 s";
   EXPECT_EQ(memory.Count(mem(20, "max_abs_z_err_m <= 0.03")), 20) << "sea-state-3, 20 s: the height";
 }
 
