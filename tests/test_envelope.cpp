@@ -3,8 +3,8 @@
 // and -20, robust-deck-band.yaml, robust-noise.yaml, robust-plan-state-noise.yaml and
 // robust-plan-state-latency.yaml, robust-estimator-noise, -latency and -sea,
 // robust-recovery.yaml, robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory,
-// robust-attitude and robust-latency-fine) are run whole, in process, on two threads: 5,578
-// runs, about 60 s on this 2-core VM. Most are before and after: the tension plan, its
+// robust-attitude, -attitude-100 and robust-latency-fine) are run whole, in process, on two
+// threads: 6,478 runs, about 65 s on this 2-core VM. Most are before and after: the tension plan, its
 // state_gain, the estimator's forgetting and filter, the x/y hold's capture, the sea's hold,
 // height gains and memory, or the attitude loop's gains, each off and on. Each test asserts
 // the envelope those studies measured on 2026-12-17 (docs/robust.md, "What it measures") as
@@ -252,6 +252,18 @@ TEST(Envelope, Items5And4TheAttitudeLoop) {
   EXPECT_EQ(fine_at(25, 10, 0.04, "pass"), 20) << "10 ms tick, 40 ms";
   EXPECT_GE(fine_at(25, 10, 0.05, ok_att), 19) << "10 ms tick, 50 ms: attitude within 1 deg (the issue asks 20)";
   EXPECT_LE(fine_at(9, 6, 0.05, ok_att), 8) << "the paper's gains, 10 ms tick, 50 ms: attitude";
+  // On 100 seeds no design choice saw (robust-attitude-100, campaign seed 4001).
+  const Study hundred("robust-attitude-100");
+  ASSERT_EQ(hundred.total(), 900);
+  const auto h_at = [&](int noise, double latency_s, const std::string& where) {
+    return hundred.Count("\"sensing.noise_scale\" = " + std::to_string(noise) + " AND \"controller.latency_s\" = " +
+                         std::to_string(latency_s) + " AND " + where);
+  };
+  EXPECT_EQ(h_at(1, 0.0, "pass"), 100) << "100 seeds: noise x1";
+  EXPECT_EQ(h_at(1, 0.02, "pass"), 100) << "100 seeds: 20 ms";
+  EXPECT_GE(h_at(1, 0.04, "pass"), 99) << "100 seeds: 40 ms";
+  EXPECT_GE(h_at(2, 0.0, "pass"), 95) << "100 seeds: noise x2 (the issue asks every seed; y decides)";
+  EXPECT_EQ(h_at(4, 0.0, ok_att), 100) << "100 seeds: noise x4, attitude within 1 deg";
 }
 
 // Item 6: engaged 1, 2 or 3 m from the anchor in 8 directions, or 20 deg off the deck in
