@@ -4,9 +4,9 @@
 // robust-plan-state-latency.yaml, robust-estimator-noise, -latency and -sea,
 // robust-recovery.yaml, robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory,
 // robust-attitude, -attitude-100 and robust-latency-fine) are run whole, in process, on two
-// threads: 6,478 runs, about 65 s on this 2-core VM. Most are before and after: the tension plan, its
-// state_gain, the estimator's forgetting and filter, the x/y hold's capture, the sea's hold,
-// height gains and memory, or the attitude loop's gains, each off and on. Each test asserts
+// threads: 6,478 runs, about 65 s on this 2-core VM. Most are before and after: the tension
+// plan, its state_gain, the estimator's forgetting and filter, the x/y hold's capture, the
+// sea's hold, height gains and memory, or the attitude loop's gains, each off and on. Each test asserts
 // the envelope those studies measured on 2026-12-17 (docs/robust.md, "What it measures") as
 // a floor, so a change that loses any of it fails here. Where the issue's bar is stricter
 // and not yet met, the floor is today's count and the message says what the issue asks:
@@ -58,6 +58,17 @@ class Study {
   std::string db_path_;
 };
 
+// `"key" = value AND `: one grid column at one value, to begin a runs_pass condition.
+template <class T>
+std::string Is(const std::string& key, T value) {
+  return "\"" + key + "\" = " + std::to_string(value) + " AND ";
+}
+
+// The attitude law's gains (controller.attitude, roll's; the grids set all three alike).
+std::string AttitudeGains(int kp, int kd) {
+  return Is("controller.attitude.kp_per_s2[0]", kp) + Is("controller.attitude.kd_per_s[0]", kd);
+}
+
 // The runs of the tension plan's arm (controller.robust.tension_plan off: before; on: after).
 std::string Plan(bool on, const std::string& where) {
   return std::string("\"controller.robust.tension_plan.enabled\" = '") + (on ? "true" : "false") + "' AND " + where;
@@ -86,7 +97,8 @@ TEST(Envelope, Item2AllPlantParametersAtOnce) {
   EXPECT_EQ(twenty.Count("status = 'ok'"), 400) << "+-20%: a run diverged or stopped";
   EXPECT_GE(ten.Count(Plan(true, "pass")), 190) << "+-10%, the plan: >= 95% of 200 pass";
   EXPECT_GE(twenty.Count(Plan(true, "pass")), 160) << "+-20%, the plan: >= 80% of 200 pass";
-  EXPECT_EQ(twenty.Count(Plan(true, "pass")), 200) << "+-20%, the plan: 200 of 200 measured (195 at the paper's attitude gains)";
+  EXPECT_EQ(twenty.Count(Plan(true, "pass")), 200)
+      << "+-20%, the plan: 200 of 200 measured (195 at the paper's attitude gains)";
   // Before the plan (the per-tick solve's tension): y decided (101 and 41 at the paper's
   // attitude gains, 9 and 6).
   EXPECT_GE(ten.Count(Plan(false, "pass")), 118) << "+-10%, no plan (the issue asks 190)";
@@ -130,7 +142,7 @@ TEST(Envelope, Item5SensorNoise) {
   ASSERT_EQ(s.total(), 120);
   EXPECT_EQ(s.Count("status = 'ok'"), 120);
   const auto at = [&](bool plan, int scale, const std::string& where) {
-    return s.Count(Plan(plan, "\"sensing.noise_scale\" = " + std::to_string(scale) + " AND " + where));
+    return s.Count(Plan(plan, Is("sensing.noise_scale", scale) + where));
   };
   for (const bool plan : {false, true}) {
     const std::string arm = plan ? "the plan: " : "no plan: ";
@@ -222,10 +234,8 @@ TEST(Envelope, Items5And4TheAttitudeLoop) {
   const Study s("robust-attitude");
   ASSERT_EQ(s.total(), 960);
   const auto at = [&](int kp, int kd, int noise, double latency_s, const std::string& where) {
-    return s.Count("\"controller.attitude.kp_per_s2[0]\" = " + std::to_string(kp) +
-                   " AND \"controller.attitude.kd_per_s[0]\" = " + std::to_string(kd) +
-                   " AND \"sensing.noise_scale\" = " + std::to_string(noise) +
-                   " AND \"controller.latency_s\" = " + std::to_string(latency_s) + " AND " + where);
+    return s.Count(AttitudeGains(kp, kd) + Is("sensing.noise_scale", noise) + Is("controller.latency_s", latency_s) +
+                   where);
   };
   const std::string ok_att = "status = 'ok' AND " + kAtt + " <= 1";
   // The built-ins' gains: items 5 and 4 met on these seeds but 50 ms.
@@ -245,9 +255,7 @@ TEST(Envelope, Items5And4TheAttitudeLoop) {
   const Study fine("robust-latency-fine");
   ASSERT_EQ(fine.total(), 400);
   const auto fine_at = [&](int kp, int kd, double latency_s, const std::string& where) {
-    return fine.Count("\"controller.attitude.kp_per_s2[0]\" = " + std::to_string(kp) +
-                      " AND \"controller.attitude.kd_per_s[0]\" = " + std::to_string(kd) +
-                      " AND \"controller.latency_s\" = " + std::to_string(latency_s) + " AND " + where);
+    return fine.Count(AttitudeGains(kp, kd) + Is("controller.latency_s", latency_s) + where);
   };
   EXPECT_EQ(fine_at(25, 10, 0.04, "pass"), 20) << "10 ms tick, 40 ms";
   EXPECT_GE(fine_at(25, 10, 0.05, ok_att), 19) << "10 ms tick, 50 ms: attitude within 1 deg (the issue asks 20)";
@@ -256,8 +264,7 @@ TEST(Envelope, Items5And4TheAttitudeLoop) {
   const Study hundred("robust-attitude-100");
   ASSERT_EQ(hundred.total(), 900);
   const auto h_at = [&](int noise, double latency_s, const std::string& where) {
-    return hundred.Count("\"sensing.noise_scale\" = " + std::to_string(noise) + " AND \"controller.latency_s\" = " +
-                         std::to_string(latency_s) + " AND " + where);
+    return hundred.Count(Is("sensing.noise_scale", noise) + Is("controller.latency_s", latency_s) + where);
   };
   EXPECT_EQ(h_at(1, 0.0, "pass"), 100) << "100 seeds: noise x1";
   EXPECT_EQ(h_at(1, 0.02, "pass"), 100) << "100 seeds: 20 ms";
@@ -293,9 +300,8 @@ TEST(Envelope, Item8TheSeaHoldGainsAndMemory) {
   ASSERT_EQ(hold.total(), 160);
   ASSERT_EQ(memory.total(), 40);
   const auto arm = [](double offset_deg, int kp, int kd, const std::string& where) {
-    return "\"controller.xy_hold.max_offset_deg\" = " + std::to_string(offset_deg) +
-           " AND \"controller.llc.kp_per_s2[2]\" = " + std::to_string(kp) + " AND \"controller.llc.kd_per_s[2]\" = " +
-           std::to_string(kd) + " AND " + where;
+    return Is("controller.xy_hold.max_offset_deg", offset_deg) + Is("controller.llc.kp_per_s2[2]", kp) +
+           Is("controller.llc.kd_per_s[2]", kd) + where;
   };
   // The built-in as it flies now, and as it flew before (measured: 19 and 5 of 20; 15 and 4
   // at the paper's attitude gains).
@@ -311,7 +317,7 @@ TEST(Envelope, Item8TheSeaHoldGainsAndMemory) {
   EXPECT_LE(hold.Count(arm(0.5, 25, 10, "max_abs_z_err_m <= 0.03")), 13) << "25 s^-2: |z - z_d| within 3 cm";
   // Sea state 3: the memory of 20 s passes 20 of 20 (12 at 5 s: the height and the yaw).
   const auto mem = [](int s, const std::string& where) {
-    return "\"controller.robust.memory_s\" = " + std::to_string(s) + " AND " + where;
+    return Is("controller.robust.memory_s", s) + where;
   };
   EXPECT_EQ(memory.Count(mem(20, "pass")), 20) << "sea-state-3, 20 s: item 8's bounds";
   EXPECT_LE(memory.Count(mem(5, "pass")), 14) << "sea-state-3, 5 s";
