@@ -229,6 +229,34 @@ TEST(Winch, SpeedLimitHoldsDuringALongTakeUp) {
   EXPECT_NEAR(r.final_tension_N, 200.0, 2.0);
 }
 
+// The same 1.05 m closed in 0.3 s at 50 N with the drive's slack take-up at v_t: while the
+// rope is slack the speed loop J w' = -(Dc + b)(w + v_t/r) reels in at exactly v_t (its time
+// constant J/(Dc + b) = 3.9 ms, after 16 ms at the torque limit from rest), so the rope is
+// taut again once the paid-out length has caught up the 1.05 m: slack for 1.05 m / v_t
+// plus the lag (about 15 ms), within 0.03 s as above, against 1.35 s on the tension loop.
+// The tension loop then takes over from a zero integrator and returns to the command. (At
+// 2 m/s the rope's snap taut throws the drum back and the rope slackens once more, 44 ms.)
+TEST(Winch, SlackTakeUpReelsInAtItsSpeed) {
+  for (const double vt : {0.5, 1.0}) {
+    tl::WinchCableParams c;
+    c.winch.slack_takeup_mps = vt;
+    const tl::WinchPlant w = tl::MakeWinchPlant(c);
+    const HaulIn r = RunHaulIn(w, 1.5, 3.5, 0.2, 0.5, 50.0);
+    EXPECT_NEAR(r.counters.slack_s, 1.05 / vt + 0.015, 0.03) << vt;
+    EXPECT_NEAR(r.trace.max_reel_in_radps, vt / w.params.winch.drum_radius_m, 0.01 * vt / 0.05) << vt;
+    EXPECT_LE(r.trace.max_abs_torque_Nm, w.params.winch.torque_max_Nm * (1.0 + 1e-12));
+    EXPECT_GE(r.trace.min_tension_N, 0.0);
+    EXPECT_NEAR(r.final_tension_N, 50.0, 0.5) << vt;
+  }
+  // Off (0), the winch is the tension loop alone, to the bit.
+  tl::WinchCableParams off;
+  off.winch.slack_takeup_mps = 0.0;
+  const HaulIn a = RunHaulIn(tl::MakeWinchPlant(off), 1.5, 3.5, 0.2, 0.5, 50.0);
+  const HaulIn b = RunHaulIn(Defaults(), 1.5, 3.5, 0.2, 0.5, 50.0);
+  EXPECT_EQ(a.counters.slack_s, b.counters.slack_s);
+  EXPECT_EQ(a.final_tension_N, b.final_tension_N);
+}
+
 // ---------------------------------------------------------------------------------------
 // The tension loop as designed.
 
@@ -425,6 +453,8 @@ TEST(WinchParams, ValidatorRefusesBadValuesNamingTheKey) {
       {"plant.winch.loop_integrator_radps", [](auto& p) { p.winch.loop_integrator_radps = -3.0; }},
       {"plant.winch.design_length_m", [](auto& p) { p.winch.design_length_m = 0.0; }},
       {"plant.winch.antiwindup_s", [&](auto& p) { p.winch.antiwindup_s = nan; }},
+      {"plant.winch.slack_takeup_mps", [](auto& p) { p.winch.slack_takeup_mps = -1.0; }},
+      {"plant.winch.slack_takeup_mps", [](auto& p) { p.winch.slack_takeup_mps = 2.2; }},  // > r (48 - 4.8)
   };
   for (const Case& c : cases) {
     tl::WinchCableParams p;

@@ -430,6 +430,8 @@ void ReadPlant(YamlSection sec, PlantParams* p) {
             "tension loop: its real (integral) pole");
   wi.Number("design_length_m", &w.design_length_m, Range::Positive(), "m", "paid-out length at which the gains are placed");
   wi.Number("antiwindup_s", &w.antiwindup_s, Range::Positive(), "s", "integrator back-calculation time");
+  wi.Number("slack_takeup_mps", &w.slack_takeup_mps, Range::NonNegative(), "m/s",
+            "while the rope is slack the drive reels in at this speed, its integrator reset (0: off, the tension loop alone) [decision]");
   wi.Finish();
   sec.Finish();
   if (sec.describing()) return;

@@ -66,6 +66,11 @@ WinchPlant MakeWinchPlant(const WinchCableParams& in) {
   Check("plant.winch.loop_integrator_radps", w.loop_integrator_radps, 0.0, true);
   Check("plant.winch.design_length_m", w.design_length_m, 0.0, true);
   Check("plant.winch.antiwindup_s", w.antiwindup_s, 0.0, true);
+  Check("plant.winch.slack_takeup_mps", w.slack_takeup_mps, 0.0, false);
+  if (w.slack_takeup_mps > w.drum_radius_m * (w.speed_max_radps - w.speed_cutback_radps)) {
+    ThrowBadValue("plant.winch.slack_takeup_mps", w.slack_takeup_mps,
+        "must be <= plant.winch.drum_radius_m * (speed_max_radps - speed_cutback_radps): below the speed cut-back");
+  }
 
   // Pole placement on the drum + cable with the anchor and helicopter held (docs/winch.md
   // section 3): J s^3 + (D + r c (r+Kp)) s^2 + (r k (r+Kp) + r c Ki) s + r k Ki
@@ -152,11 +157,21 @@ WinchStatus WinchDerivative(const WinchPlant& w, const WinchStateVec& s, const W
   // Motor: feedforward r T_cmd + PI on the error + encoder speed damping, then the torque
   // limit with its speed cut-back (or the held regime's). While slack the error is the
   // whole command: the integral then winds the reel-in speed up (the loop's own slack
-  // take-up).
+  // take-up), or, with a take-up speed, a speed loop reels in at it. The rope's regime
+  // decides slack, so the mode switches where the integrator steps to the rope's switch.
+  const bool takeup =
+      p.slack_takeup_mps > 0.0 &&
+      (in.regime.cable == CableRegime::kFree ||
+       (in.regime.cable == CableRegime::kFromState && CableSwitch(w, s, in.length_m, in.length_rate_mps) <= 0.0));
   double tau = 0.0, tau_unsat = 0.0, lim = 0.0, integral_rate = 0.0, torque_stay_Nm = 0.0;
   if (in.drive_enabled) {
-    tau_unsat = p.drum_radius_m * cmd + w.gains.kp * err + w.gains.ki * s[widx::kIntegral] +
-                w.gains.dc_Nms * omega;
+    if (takeup) {
+      const double b = p.friction_Nms;
+      tau_unsat = (w.gains.dc_Nms + b) * (omega + p.slack_takeup_mps / p.drum_radius_m) - b * omega;
+    } else {
+      tau_unsat = p.drum_radius_m * cmd + w.gains.kp * err + w.gains.ki * s[widx::kIntegral] +
+                  w.gains.dc_Nms * omega;
+    }
     lim = TorqueLimit(p, tau_unsat, omega);
     // The held regime's torque, and the margin to its boundary.
     switch (in.regime.torque) {
@@ -178,7 +193,8 @@ WinchStatus WinchDerivative(const WinchPlant& w, const WinchStateVec& s, const W
         break;
     }
     // Back-calculation: while limited, the integrator is pulled toward the applied torque.
-    integral_rate = err + (tau - tau_unsat) / (w.gains.ki * p.antiwindup_s);
+    integral_rate = takeup ? -s[widx::kIntegral] / p.antiwindup_s
+                           : err + (tau - tau_unsat) / (w.gains.ki * p.antiwindup_s);
   }
 
   // Drum and paid-out length.

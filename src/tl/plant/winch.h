@@ -11,6 +11,9 @@
 //           Sat: |tau_m| <= tau_max, cut back linearly to 0 over the last band below the
 //           speed limit while motoring (tau_m w < 0)
 //   PI      I' = e + (tau_m - tau_unsat) / (Ki T_aw)       (back-calculation anti-windup)
+//   slack   (plant.winch.slack_takeup_mps v_t > 0, the rope slack) a take-up speed loop in
+//           place of the PI: tau_m = Sat((Dc + b) (w + v_t/r) - b w), so J w' = -(Dc + b)
+//           (w + v_t/r) unlimited, and I' = -I / T_aw (the tension loop restarts from 0)
 //
 // The gains Kp, Ki, Dc are not parameters: MakeWinchPlant places the closed-loop poles of
 // the drum + cable (anchor and helicopter held) at -p and -zeta wn +- i wn sqrt(1 - zeta^2).
@@ -44,6 +47,9 @@ struct WinchParams {
   double loop_integrator_radps = 100.0;  // p: the loop's real pole (integral action)
   double design_length_m = 1.5;         // L0 at which the gains are placed (m)
   double antiwindup_s = 0.02;           // T_aw: back-calculation tracking time (s)
+  double slack_takeup_mps = 0.0;        // v_t: while the rope is slack the drive reels in at this
+                                        // cable speed (m/s) on its speed damping, the integrator
+                                        // pulled to 0 over T_aw; 0: off (the tension loop alone)
 };
 
 // Both, as a scenario would give them (plant.cable.*, plant.winch.*).
