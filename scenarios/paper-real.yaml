@@ -2,7 +2,8 @@
 # through servos, the elastic tether and its winch, the default sensors through the
 # navigator, and 20 ms from the sensors' sampling to the actuators, for 120 s, on the robust
 # autopilot (issue 13: the robust HLC with the rotor and servos modelled, and its tension
-# plan; the transient-aware one until 2026-12-17).
+# plan; the transient-aware one until 2026-12-17). Since 2026-12-18 the winch takes up a slack
+# rope and the plan keeps 30 N (docs/robust.md, "The truth plant's start").
 name: paper-real
 description: paper case on the truth plant (flapping, servos, winch), measured, 20 ms latency, robust autopilot, 120 s
 seed: 1
@@ -11,6 +12,8 @@ plant:
   cable: elastic
   servos:
     enabled: true
+  winch:
+    slack_takeup_mps: 1.0  # the drive reels a slack rope in at 1 m/s (docs/winch.md section 8; robust-real-takeup)
 sim:
   duration_s: 120
   dt_s: 0.02
@@ -35,6 +38,7 @@ controller:
   robust:
     tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
       enabled: true
+      min_tension_N: 30  # margin for the winch's error on the elastic rope (robust-real-floor, -takeup)
 sensing:
   mode: measured       # the sensors' defaults: README, Sensing
 estimation:

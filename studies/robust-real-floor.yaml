@@ -15,6 +15,7 @@
 name: robust-real-floor
 base: paper-real
 set:
+  plant.winch.slack_takeup_mps: 0   # the winch as it was (paper-real takes up a slack rope since 2026-12-18)
   controller.hlc: robust
   controller.robust.rotor_dynamics: true
   controller.robust.tension_plan.enabled: true

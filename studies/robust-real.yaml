@@ -13,6 +13,8 @@
 name: robust-real
 base: paper-real
 set:
+  plant.winch.slack_takeup_mps: 0   # paper-real as it was before 2026-12-18: no take-up, the 10 N floor
+  controller.robust.tension_plan.min_tension_N: 10
   controller.hlc: robust
   controller.robust.rotor_dynamics: true
 vary:

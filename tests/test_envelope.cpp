@@ -1,13 +1,14 @@
 // The robust autopilot's envelope (issue 13; CTest label "envelope"): the shipped studies
-// of items 1, 2, 3, 4, 5, 6 and 8 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
+// of items 1 to 8 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
 // and -20, robust-deck-band.yaml, robust-noise.yaml, robust-plan-state-noise.yaml and
 // robust-plan-state-latency.yaml, robust-estimator-noise, -latency and -sea,
 // robust-recovery.yaml, robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory,
-// robust-attitude, -attitude-100 and robust-latency-fine) are run whole, in process, on two
-// threads: 6,478 runs, about 65 s on this 2-core VM. Most are before and after: the tension
-// plan, its state_gain, the estimator's forgetting and filter, the x/y hold's capture, the
-// sea's hold, height gains and memory, or the attitude loop's gains, each off and on. Each test asserts
-// the envelope those studies measured on 2026-12-17 (docs/robust.md, "What it measures") as
+// robust-attitude, -attitude-100, robust-latency-fine and paper-real) are run whole, in
+// process, on two threads: 6,518 runs, about 65 s on a 2-core VM (150 s on a 2.0 GHz one).
+// Most are before and after: the tension plan, its state_gain, the estimator's forgetting
+// and filter, the x/y hold's capture, the sea's hold, height gains and memory, or the
+// attitude loop's gains, each off and on. Each test asserts the envelope those studies
+// measured on 2026-12-17 and -18 (docs/robust.md, "What it measures") as
 // a floor, so a change that loses any of it fails here. Where the issue's bar is stricter
 // and not yet met, the floor is today's count and the message says what the issue asks:
 // the floors are raised as the autopilot improves, never lowered to let a change through.
@@ -63,6 +64,8 @@ template <class T>
 std::string Is(const std::string& key, T value) {
   return "\"" + key + "\" = " + std::to_string(value) + " AND ";
 }
+// The same for a text column (a choice).
+std::string Is(const std::string& key, const char* value) { return "\"" + key + "\" = '" + value + "' AND "; }
 
 // The attitude law's gains (controller.attitude, roll's; the grids set all three alike).
 std::string AttitudeGains(int kp, int kd) {
@@ -289,6 +292,22 @@ TEST(Envelope, Item6Recovery) {
       << "no capture: offsets back by 10 s (the issue asks 24; 8 at the paper's attitude gains, 9 and 6)";
   EXPECT_EQ(attitudes.Count(capture(false, "pass")), 6)
       << "no capture: attitudes back by 10 s (2 at the paper's attitude gains)";
+}
+
+// Item 7: paper-real (the flapping rotor through servos, the elastic tether and its winch,
+// sensors, 20 ms, 120 s) on the robust autopilot, 20 seeds (studies/paper-real.yaml, its
+// transient-aware arm beside it on the same seeds). Since the winch takes up a slack rope
+// and the plan keeps 30 N (2026-12-18; docs/robust.md, "The truth plant's start"), every
+// seed holds item 7's bounds (0 of 20 before), and 19 the study's own |y| <= 0.2 m.
+TEST(Envelope, Item7TheTruthPlant) {
+  const Study real("paper-real");
+  ASSERT_EQ(real.total(), 40);
+  const std::string robust = Is("controller.hlc", "robust");
+  const std::string item7 = kAtt + " <= 1 AND max_abs_z_err_m <= 0.03 AND max_abs_x_rel_m <= 0.4 AND max_abs_y_rel_m <= 0.3";
+  EXPECT_EQ(real.Count(robust + "status = 'ok'"), 20) << "a run diverged or stopped";
+  EXPECT_EQ(real.Count(robust + item7), 20) << "item 7: every seed";
+  EXPECT_GE(real.Count(robust + "pass"), 19) << "the study's bounds (|y| <= 0.2 m)";
+  EXPECT_EQ(real.Count(Is("controller.hlc", "transient_aware") + "pass"), 0) << "the transient-aware arm";
 }
 
 // Item 8 over the sea: sea-state-4's x/y hold (0 before, 0.5 deg) and the LLC's height gains

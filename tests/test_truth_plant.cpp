@@ -2,6 +2,7 @@
 // one does through the autopilot's static-gain mapping, the servos' limits hold on what the
 // plant gets, the elastic cable never pushes, a haul-in faster than the winch goes slack
 // (counted) and the run goes on, and the sub-step the cable needs is enforced.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tl/common/units.h"
 #include "tl/config/scenario.h"
 #include "tl/plant/plant.h"
 #include "tl/sim/linearize.h"
@@ -227,6 +229,30 @@ TEST(TruthPlant, AHaulInFasterThanTheWinchGoesSlackAndTheRunGoesOn) {
   EXPECT_EQ(ideal.plant_steps, ideal.steps);
   EXPECT_EQ(ideal.cable_switches + ideal.torque_switches, 0);
   EXPECT_EQ(tl::TensionTrackingRms(ideal.tether), 0.0);
+}
+
+TEST(TruthPlant, TheWinchsSlackTakeUpKeepsTheDeckFilterFedAtTheStart) {
+  // paper-real's first tick meets the deck moving away at 0.52 m/s with the drum at rest:
+  // the rope spikes, the tension loop's integrator winds toward payout, and the drum pays
+  // out into a slack rope until it has unwound (1.2 s of the first 2 s). The navigator
+  // solves nothing from a slack tether, so the deck filter coasts on its first few samples,
+  // 4.5 deg and 6.4 deg off in roll and pitch after 0.6 s. With the take-up (paper-real's
+  // 1 m/s) the rope is slack in short spells, the filter is fed, and its roll and pitch stay
+  // within 0.2 deg after 0.6 s (the bounds below leave about 2x margin on each).
+  const auto start = [](double takeup_mps) {
+    const tl::Scenario s = tl::LoadScenario("paper-real", {"sim.duration_s=2", "metrics.settle_s=0.6",
+        "plant.winch.slack_takeup_mps=" + std::to_string(takeup_mps)});
+    return tl::Simulate(s, nullptr);
+  };
+  const tl::RunResult off = start(0.0), on = start(1.0);
+  ASSERT_TRUE(off.ok && on.ok) << off.reason << " " << on.reason;
+  const auto deck_att_deg = [](const tl::RunResult& r) {
+    return tl::RadToDeg(std::max(r.settled.est.deck_att_rad[0].max_abs, r.settled.est.deck_att_rad[1].max_abs));
+  };
+  EXPECT_GT(off.tether.slack_s, 1.0);
+  EXPECT_GT(deck_att_deg(off), 3.0);
+  EXPECT_LT(on.tether.slack_s, 0.9);
+  EXPECT_LT(deck_att_deg(on), 0.4);
 }
 
 TEST(TruthPlant, LinearizeTakesTheTruthPlantsStatesAndTheCommandsInFlight) {
