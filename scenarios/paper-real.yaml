@@ -13,7 +13,7 @@ plant:
   servos:
     enabled: true
   winch:
-    slack_takeup_mps: 1.0  # the drive reels a slack rope in at 1 m/s (docs/winch.md section 8; robust-real-takeup)
+    slack_takeup_mps: 1.0  # the drive reels a slack rope in at 1 m/s (docs/winch.md section 4; robust-real-takeup)
 sim:
   duration_s: 120
   dt_s: 0.02

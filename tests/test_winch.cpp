@@ -243,7 +243,8 @@ TEST(Winch, SlackTakeUpReelsInAtItsSpeed) {
     const tl::WinchPlant w = tl::MakeWinchPlant(c);
     const HaulIn r = RunHaulIn(w, 1.5, 3.5, 0.2, 0.5, 50.0);
     EXPECT_NEAR(r.counters.slack_s, 1.05 / vt + 0.015, 0.03) << vt;
-    EXPECT_NEAR(r.trace.max_reel_in_radps, vt / w.params.winch.drum_radius_m, 0.01 * vt / 0.05) << vt;
+    const double w_t = vt / w.params.winch.drum_radius_m;
+    EXPECT_NEAR(r.trace.max_reel_in_radps, w_t, 0.01 * w_t) << vt;
     EXPECT_LE(r.trace.max_abs_torque_Nm, w.params.winch.torque_max_Nm * (1.0 + 1e-12));
     EXPECT_GE(r.trace.min_tension_N, 0.0);
     EXPECT_NEAR(r.final_tension_N, 50.0, 0.5) << vt;
