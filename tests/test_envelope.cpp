@@ -74,7 +74,7 @@ std::string AttitudeGains(int kp, int kd) {
 
 // The runs of the tension plan's arm (controller.robust.tension_plan off: before; on: after).
 std::string Plan(bool on, const std::string& where) {
-  return std::string("\"controller.robust.tension_plan.enabled\" = '") + (on ? "true" : "false") + "' AND " + where;
+  return Is("controller.robust.tension_plan.enabled", on ? "true" : "false") + where;
 }
 
 // Item 1: each Table I parameter and r_hc of the plant singly at x0.8 ... x1.2 against the
@@ -284,7 +284,7 @@ TEST(Envelope, Item6Recovery) {
   ASSERT_EQ(offsets.total(), 48);
   ASSERT_EQ(attitudes.total(), 12);
   const auto capture = [](bool on, const std::string& where) {
-    return std::string("\"controller.xy_hold.capture.max_offset_deg\" = ") + (on ? "8" : "0") + " AND " + where;
+    return Is("controller.xy_hold.capture.max_offset_deg", on ? 8 : 0) + where;
   };
   EXPECT_EQ(offsets.Count(capture(true, "pass")), 24) << "capture: every offset back by 10 s";
   EXPECT_EQ(attitudes.Count(capture(true, "pass")), 6) << "capture: every attitude back by 10 s";

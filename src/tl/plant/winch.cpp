@@ -158,11 +158,9 @@ WinchStatus WinchDerivative(const WinchPlant& w, const WinchStateVec& s, const W
   // limit with its speed cut-back (or the held regime's). While slack the error is the
   // whole command: the integral then winds the reel-in speed up (the loop's own slack
   // take-up), or, with a take-up speed, a speed loop reels in at it. The rope's regime
-  // decides slack, so the mode switches where the integrator steps to the rope's switch.
-  const bool takeup =
-      p.slack_takeup_mps > 0.0 &&
-      (in.regime.cable == CableRegime::kFree ||
-       (in.regime.cable == CableRegime::kFromState && CableSwitch(w, s, in.length_m, in.length_rate_mps) <= 0.0));
+  // decides slack (its tension is 0 exactly where CableSwitch <= 0, or held free), so the
+  // mode switches where the integrator steps to the rope's switch.
+  const bool takeup = p.slack_takeup_mps > 0.0 && in.regime.cable != CableRegime::kPulling && tension <= 0.0;
   double tau = 0.0, tau_unsat = 0.0, lim = 0.0, integral_rate = 0.0, torque_stay_Nm = 0.0;
   if (in.drive_enabled) {
     if (takeup) {
