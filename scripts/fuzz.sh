@@ -19,8 +19,7 @@ run=$build/fuzz-run
 
 # Build: only the fuzz targets and the libraries they link.
 echo "== fuzz: building $build (clang 14, -fsanitize=fuzzer,address,undefined) =="
-CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTL_FUZZ=ON \
-  -DTL_BENCH=OFF >/dev/null
+scripts/configure-fuzz.sh "$build"
 cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]}" >/dev/null
 
 # Known failures: "harness/file [sanitizer|crash|timeout]" lines, comments after '#'.

@@ -3,11 +3,12 @@
 # packages already present are not reinstalled, and apt is only asked when one is missing.
 # The figures: PLplot's C++ API with its cairo drivers (png, svg, pdf) and a font. The
 # report: Node.js and npm (build time: npm ci, esbuild) and Chromium (browser tests).
-# Fuzzing (scripts/fuzz.sh): clang 14 and its compiler-rt (libFuzzer, ASan, UBSan).
+# Fuzzing and sanitizers (scripts/fuzz.sh, sanitize.sh): clang 14 and its compiler-rt
+# (libFuzzer, ASan, UBSan), built with Ninja.
 # Campaigns (tetherland sweep): SQLite, and Open MPI (mpirun) for --mpi.
 # The sea (issue 12): GSL (spectral integration).
 set -euo pipefail
-pkgs=(cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+pkgs=(cmake g++ make ninja-build pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
       libsqlite3-dev libopenmpi-dev openmpi-bin libgsl-dev
       libgtest-dev libbenchmark-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core
       libpng-dev chromium clang-14 libclang-rt-14-dev)
