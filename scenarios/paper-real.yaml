@@ -3,7 +3,7 @@
 # navigator, and 20 ms from the sensors' sampling to the actuators, for 120 s, on the robust
 # autopilot (issue 13: the robust HLC with the rotor and servos modelled, and its tension
 # plan; the transient-aware one until 2026-12-17). Since 2026-12-18 the winch takes up a slack
-# rope and the plan keeps 30 N (docs/robust.md, "The truth plant's start").
+# rope and the plan keeps 40 N (docs/robust.md, "The truth plant's start").
 name: paper-real
 description: paper case on the truth plant (flapping, servos, winch), measured, 20 ms latency, robust autopilot, 120 s
 seed: 1
@@ -38,7 +38,7 @@ controller:
   robust:
     tension_plan:     # the tension planned over a deck period (docs/robust.md, "The tension plan")
       enabled: true
-      min_tension_N: 30  # margin for the winch's error on the elastic rope (robust-real-floor, -takeup)
+      min_tension_N: 40  # margin for the winch's 19 N RMS error on the elastic rope (robust-real-floor-choice)
 sensing:
   mode: measured       # the sensors' defaults: README, Sensing
 estimation:

@@ -297,7 +297,7 @@ TEST(Envelope, Item6Recovery) {
 // Item 7: paper-real (the flapping rotor through servos, the elastic tether and its winch,
 // sensors, 20 ms, 120 s) on the robust autopilot, 20 seeds (studies/paper-real.yaml, its
 // transient-aware arm beside it on the same seeds). Since the winch takes up a slack rope
-// and the plan keeps 30 N (2026-12-18; docs/robust.md, "The truth plant's start"), every
+// and the plan keeps 40 N (2026-12-18; docs/robust.md, "The truth plant's start"), every
 // seed holds item 7's bounds (0 of 20 before), and 19 the study's own |y| <= 0.2 m.
 TEST(Envelope, Item7TheTruthPlant) {
   const Study real("paper-real");
