@@ -1,8 +1,8 @@
 # Study: the tension plan's floor with the winch's slack take-up, on 100 seeds (issue 13,
 #   item 7). The floor paper-real flies is chosen here, on campaign seed 1001; it is
 #   reported on studies/paper-real.yaml's shipped seeds (seed 1).
-# Asks: at 1 m/s of take-up and a 30 N floor, 2 of paper-real's 20 shipped seeds missed item
-#   7's height (3.6 and 3.75 cm), both mid-run, not at the start: the rope went slack under
+# Asks: at 1 m/s of take-up and a 30 N floor, 2 of robust-real-takeup's 20 seeds there missed
+#   item 7's height (3.6 and 3.75 cm), both mid-run, not at the start: the rope went slack under
 #   the floor's command, the take-up reeled it in, and the snap taut pulled the helicopter
 #   3.5 cm down and tilted it 0.9 deg in roll and pitch. The winch tracks the plan to about
 #   19 N RMS on this rope, whatever the floor. Does a floor of 2 or 2.6 times that keep the
