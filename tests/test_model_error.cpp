@@ -3,6 +3,7 @@
 // accelerations the plant's model gives, and the autopilot then holds the attitude; on a
 // model whose effectiveness is off it identifies the ratios; its checks name their keys; in
 // a synthetic heave loop it keeps most of the loop's own estimate errors out of its fit.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -132,6 +133,110 @@ TEST(ModelError, RefusesBadParametersNamingTheKeyAndSkipsNonFiniteSamples) {
   EXPECT_EQ(e.correction().moment_offset_radps2, tl::Vec3::Zero()) << "nothing applied before warm-up";
   e.Reset();
   EXPECT_EQ(e.samples(), 0);
+}
+
+// The estimator fed a pitch axis whose only moment is a disturbance d(t) (rad/s^2) the
+// model does not have: the rates integrate it exactly tick by tick, the attitude, the
+// velocities and the commands stay as the model's hover needs them (the collective holds
+// gravity, no rotor part in pitch, no tension), so every tick's pitch residual is d's mean
+// over the tick. Returns the applied pitch offset after each tick.
+std::vector<double> PitchOffsets(const tl::RobustParams& p, double (*d_of_t)(double), double duration_s) {
+  const tl::HelicopterParams m;
+  const double dt = 0.02;
+  tl::ModelErrorEstimator e(m, p, dt);
+  const tl::Vec3 abc(0.0, 0.0, -m.g_mps2 / m.Zcol);
+  tl::HelicopterEstimate est;
+  std::vector<double> out;
+  const int n = static_cast<int>(std::lround(duration_s / dt));
+  for (int k = 0; k <= n; ++k) {
+    if (k > 0) {
+      // The rate over the tick: d's integral by Simpson's rule (exact on a step at a tick).
+      const double t0 = (k - 1) * dt, t1 = k * dt;
+      est.w_NH_H[1] += dt / 6.0 * (d_of_t(t0 + 1e-12) + 4.0 * d_of_t(0.5 * (t0 + t1)) + d_of_t(t1 - 1e-12));
+    }
+    const tl::ModelErrorStatus st = e.Update(est, tl::Vec3::UnitZ(), abc, 0.0, 0.0);
+    EXPECT_NE(st, tl::ModelErrorStatus::kNonFinite) << k;
+    out.push_back(e.correction().moment_offset_radps2[1]);
+  }
+  return out;
+}
+
+double StepAt2s(double t) { return t >= 2.0 && t < 5.0 ? 4.0 : 0.0; }
+double StepAt0(double t) { return t >= 0.0 ? 2.0 : 0.0; }
+double Sine05Hz(double t) { return 2.0 * std::sin(M_PI * t); }
+
+TEST(ModelError, TheMomentObserverFollowsAStepWithinItsTimeConstantAndTheRegressionAloneDoesNot) {
+  // A 4 rad/s^2 step in pitch at t = 2 s (the estimator warm since 1 s). A first-order
+  // low-pass of corner f leaves exp(-2 pi f t) of a step after t; over whole ticks of
+  // 0.02 s its per-tick gain is 1 - exp(-2 pi f dt), exactly so. At 2 Hz, 15 ticks (0.3 s)
+  // after the step the observer alone leaves 0.778^15 = 2.3% (the regression beside it
+  // takes some of the step, and the observer what the regression leaves, so the sum is at
+  // least as close): within 3% of 4. The regression alone (memory 5 s) has then taken 16%
+  // of it (0.63 when written; bound 25%).
+  tl::RobustParams on;
+  on.moment_observer_hz = 2.0;
+  const std::vector<double> with = PitchOffsets(on, StepAt2s, 5.0);
+  const std::vector<double> without = PitchOffsets(tl::RobustParams{}, StepAt2s, 5.0);
+  const size_t at = 100 + 15;  // tick 100 is t = 2 s
+  EXPECT_NEAR(with[at], 4.0, 0.03 * 4.0);
+  EXPECT_LT(without[at], 0.25 * 4.0) << "the regression alone";
+  EXPECT_GT(without[at], 0.0);
+  // Before the step both hold zero (the residual is exactly none).
+  EXPECT_NEAR(with[99], 0.0, 1e-12);
+  // Held for 3 s, the sum stays within 3% of the step: the observer follows what the
+  // regression leaves, lagging the regression's slow climb by its time constant (0.08 s), so
+  // it overshoots by 2.7% at most when written; by the hold's end within 1%.
+  for (size_t k = at; k < 250; ++k) EXPECT_NEAR(with[k], 4.0, 0.03 * 4.0) << k;
+  EXPECT_NEAR(with[249], 4.0, 0.01 * 4.0);
+}
+
+TEST(ModelError, TheMomentObserverActsBeforeWarmUpAndFollowsA05HzDisturbanceWithAFirstOrdersLag) {
+  // From t = 0 a constant 2 rad/s^2: the observer's part is applied from the first interval,
+  // before the regression's warm-up of 1 s (which alone applies nothing until then).
+  tl::RobustParams on;
+  on.moment_observer_hz = 8.0;
+  const std::vector<double> early = PitchOffsets(on, StepAt0, 0.5);
+  EXPECT_NEAR(early[10], 2.0, 0.01) << "0.2 s in: 0.366^9 of 2 is 2e-4";
+  EXPECT_EQ(PitchOffsets(tl::RobustParams{}, StepAt0, 0.5)[10], 0.0) << "nothing before warm-up";
+  // A 0.5 Hz sine of 2 rad/s^2 (the deck's frequency): a first-order lag of corner 8 Hz
+  // passes 1/sqrt(1 + (0.5/8)^2) = 0.998 of it, 3.6 deg (0.02 s) late, and the tick's mean
+  // and the sample-and-hold add half a tick each: about 0.04 s in all, so the error is
+  // about 2 * 2 pi 0.5 * 0.04 = 0.25 rad/s^2 at most; bound 0.35 over the last 5 s. The
+  // regression alone, its offset a 5 s memory's mean, leaves nearly all of it (> 1.5).
+  const std::vector<double> with = PitchOffsets(on, Sine05Hz, 10.0);
+  const std::vector<double> without = PitchOffsets(tl::RobustParams{}, Sine05Hz, 10.0);
+  double worst_with = 0.0, worst_without = 0.0;
+  for (size_t k = 250; k < with.size(); ++k) {
+    const double d = Sine05Hz(0.02 * static_cast<double>(k));
+    worst_with = std::max(worst_with, std::abs(with[k] - d));
+    worst_without = std::max(worst_without, std::abs(without[k] - d));
+  }
+  EXPECT_LT(worst_with, 0.35);
+  EXPECT_GT(worst_without, 1.5);
+}
+
+TEST(ModelError, TheObserversRefuseBadParametersNamingTheKey) {
+  const tl::HelicopterParams m;
+  const auto message = [&](const tl::RobustParams& p) {
+    try {
+      tl::ModelErrorEstimator e(m, p, 0.02);
+    } catch (const std::invalid_argument& ex) {
+      return std::string(ex.what());
+    }
+    return std::string();
+  };
+  tl::RobustParams p;
+  p.moment_observer_hz = -1.0;
+  EXPECT_EQ(message(p), "controller robust: moment_observer_hz: must be finite and >= 0");
+  p = {};
+  p.force_observer_hz = NAN;
+  EXPECT_EQ(message(p), "controller robust: force_observer_hz: must be finite and >= 0");
+  p = {};
+  p.max_moment_observer_radps2 = 0.0;
+  EXPECT_EQ(message(p), "controller robust: max_moment_observer_radps2: must be finite and > 0");
+  p = {};
+  p.max_force_observer_mps2 = -2.0;
+  EXPECT_EQ(message(p), "controller robust: max_force_observer_mps2: must be finite and > 0");
 }
 
 }  // namespace

@@ -744,6 +744,17 @@ void ReadController(YamlSection sec, Scenario* s) {
   rob.Number("translation_filter_hz", &r.translation_filter_hz, Range::Closed(0.0, 1e3), "Hz",
              "robust: a first-order low-pass of this corner on both sides of the estimator's translation regressions "
              "(0: none)");
+  rob.Number("moment_observer_hz", &r.moment_observer_hz, Range::Closed(0.0, 1e3), "Hz",
+             "robust: a first-order low-pass of this corner on what the corrected model leaves of each tick's "
+             "angular acceleration, added to the moment the HLC cancels (0: off)");
+  rob.Number("max_moment_observer_radps2", &r.max_moment_observer_radps2, Range::PositiveUpTo(1e3), "rad/s^2",
+             "robust: bound on each axis of the moment observer's estimate");
+  rob.Number("force_observer_hz", &r.force_observer_hz, Range::Closed(0.0, 1e3), "Hz",
+             "robust: a first-order low-pass of this corner on what the corrected model leaves of each tick's "
+             "vertical (body z) acceleration (after translation_filter_hz), added to the force the LLC cancels "
+             "(0: off)");
+  rob.Number("max_force_observer_mps2", &r.max_force_observer_mps2, Range::PositiveUpTo(1e3), "m/s^2",
+             "robust: bound on each axis of the force observer's estimate");
   rob.Boolean("compensate_latency", &r.compensate_latency,
               "robust: fly on the state predicted controller.latency_s ahead, through the corrected model "
               "under the commands in flight");
@@ -777,7 +788,8 @@ void ReadController(YamlSection sec, Scenario* s) {
   if (c.hlc.formulation != HlcFormulation::kRobust) {
     for (const char* k : {"memory_s", "max_gain_error", "max_force_offset_mps2", "max_moment_offset_radps2",
                           "prior_gain_sigma", "prior_offset_sigma", "noise_sigma", "warmup_s",
-                          "stabilized_forgetting", "translation_filter_hz",
+                          "stabilized_forgetting", "translation_filter_hz", "moment_observer_hz",
+                          "max_moment_observer_radps2", "force_observer_hz", "max_force_observer_mps2",
                           "compensate_latency", "compensate_sensor_latency", "rotor_dynamics"}) {
       if (rob.Has(k)) rob.Warn(k, "has no effect: controller.hlc is not robust");
     }

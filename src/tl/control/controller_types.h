@@ -126,6 +126,20 @@ struct RobustParams {
   // fix out, which the commands answer within a tick. 0: unfiltered (the estimator until
   // 2026-12-17).
   double translation_filter_hz = 3.0;
+  // The moment observer: a first-order low-pass of this corner (Hz) on what the corrected
+  // model leaves of each tick's measured angular acceleration (the rotation regression's
+  // residual after its fit), added to the moment offset the HLC and the prediction cancel,
+  // each axis within +-max_moment_observer_radps2. It follows a moment faster than the
+  // estimator's memory (turbulence through Mu, Mv, Lv; a gust). 0: off (the estimator until
+  // 2026-12-18).
+  double moment_observer_hz = 0.0;
+  double max_moment_observer_radps2 = 20.0;
+  // The force observer: the same on the body z axis's translation residual after its fit
+  // (low-passed by translation_filter_hz first), added to the force offset the LLC and the
+  // prediction cancel (vertical turbulence through Zw). Along x and y the air's force is
+  // small (Xu, Yv) and the residual carries the velocity estimate's errors: not there. 0: off.
+  double force_observer_hz = 0.0;
+  double max_force_observer_mps2 = 5.0;
   // Latency compensation: the HLC and LLC fly on the state predicted to the tick their
   // command acts (tl/control/predictor.h), latency_ticks ahead.
   bool compensate_latency = true;

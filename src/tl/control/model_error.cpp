@@ -38,6 +38,14 @@ ModelErrorEstimator::ModelErrorEstimator(const HelicopterParams& model, const Ro
   if (!(std::isfinite(p.translation_filter_hz) && p.translation_filter_hz >= 0.0)) {
     bad("translation_filter_hz", "must be finite and >= 0");
   }
+  if (!(std::isfinite(p.moment_observer_hz) && p.moment_observer_hz >= 0.0)) {
+    bad("moment_observer_hz", "must be finite and >= 0");
+  }
+  if (!positive(p.max_moment_observer_radps2)) bad("max_moment_observer_radps2", "must be finite and > 0");
+  if (!(std::isfinite(p.force_observer_hz) && p.force_observer_hz >= 0.0)) {
+    bad("force_observer_hz", "must be finite and >= 0");
+  }
+  if (!positive(p.max_force_observer_mps2)) bad("max_force_observer_mps2", "must be finite and > 0");
   if (!positive(dt_s)) throw std::invalid_argument("controller robust: the tick must be > 0 s");
   if (!(std::isfinite(model.m) && model.m > 0.0 && model.Ixx > 0.0 && model.Iyy > 0.0 && model.Izz > 0.0)) {
     throw std::invalid_argument("controller robust: model.m, Ixx, Iyy, Izz: must be > 0");
@@ -45,6 +53,8 @@ ModelErrorEstimator::ModelErrorEstimator(const HelicopterParams& model, const Ro
   lambda_ = std::exp(-dt_s / p.memory_s);
   const double corner_radps = 2.0 * std::numbers::pi * p.translation_filter_hz;
   filter_gain_ = p.translation_filter_hz > 0.0 ? 1.0 - std::exp(-corner_radps * dt_s) : 1.0;
+  observer_gain_ = 1.0 - std::exp(-2.0 * std::numbers::pi * p.moment_observer_hz * dt_s);
+  force_observer_gain_ = 1.0 - std::exp(-2.0 * std::numbers::pi * p.force_observer_hz * dt_s);
   const double gs = p.prior_gain_sigma, gb = p.max_gain_error;
   sigma_force_ = Eigen::Vector3d(p.prior_offset_sigma, gs, gs);
   sigma_moment_ = Eigen::Vector4d(p.prior_offset_sigma, gs, gs, gs);
@@ -56,6 +66,8 @@ ModelErrorEstimator::ModelErrorEstimator(const HelicopterParams& model, const Ro
 void ModelErrorEstimator::Reset() {
   for (Axis<3>& a : force_) a = Axis<3>{};
   for (Axis<4>& a : moment_) a = Axis<4>{};
+  observer_.setZero();
+  force_observer_.setZero();
   have_prev_ = false;
   samples_ = 0;
   estimate_ = applied_ = ModelCorrection{};
@@ -154,7 +166,12 @@ ModelErrorStatus ModelErrorEstimator::Update(const ModelErrorSample& f, const Mo
   prev_translation_ = f;
   prev_rotation_ = r;
 
-  // Each axis's regression on [1, rotor part, cable part].
+  // Each axis's regression on [1, rotor part, cable part]. The observers low-pass what the
+  // applied correction leaves: before warm-up the whole residual, after it what the fit
+  // leaves; on the tick the fit is first applied they give up its prediction, so the sum
+  // they and the fit apply goes on without a step.
+  const bool was_warm = warm();
+  const bool warm_now = static_cast<double>(samples_ + 1) * dt_s_ >= params_.warmup_s;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d phi_f(1.0, 0.5 * (f0.force_rotor[i] + f1.force_rotor[i]),
                                 0.5 * (f0.force_cable[i] + f1.force_cable[i]));
@@ -179,9 +196,37 @@ ModelErrorStatus ModelErrorEstimator::Update(const ModelErrorSample& f, const Mo
     estimate_.moment_rotor[i] = moment_[i].theta[1] * sigma_moment_[1];
     estimate_.moment_tail[i] = moment_[i].theta[2] * sigma_moment_[2];
     estimate_.moment_cable[i] = moment_[i].theta[3] * sigma_moment_[3];
+    // The force observer, on the body z axis only: what the applied model leaves of the
+    // filtered residual, low-passed. (Along x and y the air's force is small, Xu and Yv, and
+    // the residual carries the velocity estimate's errors, which it would fly.)
+    if (force_observer_gain_ > 0.0 && i == 2) {
+      const Eigen::Vector4d& x = force_[i].filtered;
+      const double fit = warm_now ? x.tail<3>().dot(force_[i].theta.cwiseProduct(sigma_force_)) : 0.0;
+      if (warm_now && !was_warm) force_observer_[i] -= fit;
+      const double left = x[0] - fit;
+      const double bound = params_.max_force_observer_mps2;
+      force_observer_[i] =
+          std::clamp(force_observer_[i] + force_observer_gain_ * (left - force_observer_[i]), -bound, bound);
+      estimate_.force_offset_mps2[i] += force_observer_[i];
+    }
+    // The moment observer: what the applied model leaves of this tick's residual, low-passed.
+    if (observer_gain_ > 0.0) {
+      const double fit = warm_now ? phi_m.dot(moment_[i].theta.cwiseProduct(sigma_moment_)) : 0.0;
+      if (warm_now && !was_warm) observer_[i] -= fit;
+      const double left = y_moment[i] - fit;
+      const double bound = params_.max_moment_observer_radps2;
+      observer_[i] = std::clamp(observer_[i] + observer_gain_ * (left - observer_[i]), -bound, bound);
+      estimate_.moment_offset_radps2[i] += observer_[i];
+    }
   }
   ++samples_;
-  if (warm()) applied_ = estimate_;
+  if (warm()) {
+    applied_ = estimate_;
+  } else if (observer_gain_ > 0.0 || force_observer_gain_ > 0.0) {
+    // The observers act from the first interval: a low-pass of the residual needs no warm-up.
+    applied_.moment_offset_radps2 = observer_;
+    applied_.force_offset_mps2 = force_observer_;
+  }
   return ModelErrorStatus::kOk;
 }
 

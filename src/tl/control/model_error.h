@@ -21,6 +21,9 @@
 // fix, which the commands answer within a tick and so would bias the fit (closed-loop
 // identification; tests/test_model_error.cpp), are mostly kept out. The rotation
 // differences the gyros' rates, far quieter.
+// With moment_observer_hz, what the fitted rotation model still leaves of each tick's
+// residual is low-passed (the moment observer) and added to the moment offset: it follows
+// moments faster than the memory, the regression the slow part and the gains.
 // Errors of the effectiveness (Lb, Ma, Xa, Yb, Zcol, Nped, Ncol), of the inertia and mass
 // (which scale the cable's part) and slowly varying residual forces and moments (wind
 // through Mu, Mv; an unknown trim) are all of this form.
@@ -68,7 +71,8 @@ class ModelErrorEstimator {
   // that interval. Passing one sample as both is the call above, to the bit.
   ModelErrorStatus Update(const ModelErrorSample& translation, const ModelErrorSample& rotation);
 
-  // The correction: zero until warmup_s of samples have been taken in.
+  // The correction: zero until warmup_s of samples have been taken in (but for the
+  // observers' offsets, which act from the first interval).
   const ModelCorrection& correction() const { return applied_; }
   // The estimate itself, whether or not warm-up has passed.
   const ModelCorrection& estimate() const { return estimate_; }
@@ -105,6 +109,10 @@ class ModelErrorEstimator {
   double dt_s_;
   double lambda_;
   double filter_gain_;  // the translation low-pass's per-tick gain, 1 - exp(-2 pi f dt); 1: unfiltered
+  double observer_gain_;  // the moment observer's per-tick gain, 1 - exp(-2 pi f dt); 0: off
+  Vec3 observer_ = Vec3::Zero();  // the moment observer's estimate (rad/s^2, body axes)
+  double force_observer_gain_;    // the force observer's, likewise
+  Vec3 force_observer_ = Vec3::Zero();  // its estimate (m/s^2, body axes)
   Eigen::Vector3d sigma_force_, bound_force_;    // prior sigmas and bounds of [offset, rotor, cable]
   Eigen::Vector4d sigma_moment_, bound_moment_;  // ... of [offset, main rotor, tail rotor, cable]
   std::array<Axis<3>, 3> force_;
