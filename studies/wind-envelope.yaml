@@ -4,6 +4,8 @@
 #   steady wind is a force and a moment it does not know.
 # Case: gusty without its gust, 60 s: the mean wind 0 ... 8 m/s from 30 deg off the bow x
 #   turbulence none, light, moderate (MIL-F-8785C low altitude at 10 m); 5 seeds a point.
+#   Since 2026-12-18 gusty carries the height gains (64, 16) for both arms and the robust
+#   arm's moment and force observers (docs/robust.md, "The air").
 # Size: 2 autopilots (transient-aware, as until 2026-12-17; robust) x 5 speeds x
 #   3 turbulences x 5 seeds = 150 runs.
 # Run:  build/tetherland sweep studies/wind-envelope.yaml --db /tmp/wind-envelope.sqlite --jobs 2
@@ -18,7 +20,7 @@ set:
   sim.duration_s: 60
   wind.gusts: []
 vary:
-  controller.hlc: {grid: [transient_aware, robust]}   # slowest: the first 75 runs as before
+  controller.hlc: {grid: [transient_aware, robust]}   # slowest
   wind.speed_mps: {grid: [0, 1, 2, 4, 8]}
   wind.turbulence: {grid: [none, light, moderate]}
 seeds: 5
