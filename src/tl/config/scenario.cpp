@@ -754,7 +754,7 @@ void ReadController(YamlSection sec, Scenario* s) {
              "vertical (body z) acceleration (after translation_filter_hz), added to the force the LLC cancels "
              "(0: off)");
   rob.Number("max_force_observer_mps2", &r.max_force_observer_mps2, Range::PositiveUpTo(1e3), "m/s^2",
-             "robust: bound on each axis of the force observer's estimate");
+             "robust: bound on the force observer's estimate (body z)");
   rob.Boolean("compensate_latency", &r.compensate_latency,
               "robust: fly on the state predicted controller.latency_s ahead, through the corrected model "
               "under the commands in flight");

@@ -172,6 +172,13 @@ ModelErrorStatus ModelErrorEstimator::Update(const ModelErrorSample& f, const Mo
   // they and the fit apply goes on without a step.
   const bool was_warm = warm();
   const bool warm_now = static_cast<double>(samples_ + 1) * dt_s_ >= params_.warmup_s;
+  // One observer's step on one axis: residual is the tick's, fit the regression's prediction
+  // of it (applied from warm-up on), *state within +-bound.
+  const auto Observe = [&](double gain, double bound, double residual, double fit, double* state) {
+    if (!warm_now) fit = 0.0;
+    if (warm_now && !was_warm) *state -= fit;
+    *state = std::clamp(*state + gain * ((residual - fit) - *state), -bound, bound);
+  };
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d phi_f(1.0, 0.5 * (f0.force_rotor[i] + f1.force_rotor[i]),
                                 0.5 * (f0.force_cable[i] + f1.force_cable[i]));
@@ -201,21 +208,14 @@ ModelErrorStatus ModelErrorEstimator::Update(const ModelErrorSample& f, const Mo
     // the residual carries the velocity estimate's errors, which it would fly.)
     if (force_observer_gain_ > 0.0 && i == 2) {
       const Eigen::Vector4d& x = force_[i].filtered;
-      const double fit = warm_now ? x.tail<3>().dot(force_[i].theta.cwiseProduct(sigma_force_)) : 0.0;
-      if (warm_now && !was_warm) force_observer_[i] -= fit;
-      const double left = x[0] - fit;
-      const double bound = params_.max_force_observer_mps2;
-      force_observer_[i] =
-          std::clamp(force_observer_[i] + force_observer_gain_ * (left - force_observer_[i]), -bound, bound);
+      Observe(force_observer_gain_, params_.max_force_observer_mps2, x[0],
+              x.tail<3>().dot(force_[i].theta.cwiseProduct(sigma_force_)), &force_observer_[i]);
       estimate_.force_offset_mps2[i] += force_observer_[i];
     }
     // The moment observer: what the applied model leaves of this tick's residual, low-passed.
     if (observer_gain_ > 0.0) {
-      const double fit = warm_now ? phi_m.dot(moment_[i].theta.cwiseProduct(sigma_moment_)) : 0.0;
-      if (warm_now && !was_warm) observer_[i] -= fit;
-      const double left = y_moment[i] - fit;
-      const double bound = params_.max_moment_observer_radps2;
-      observer_[i] = std::clamp(observer_[i] + observer_gain_ * (left - observer_[i]), -bound, bound);
+      Observe(observer_gain_, params_.max_moment_observer_radps2, y_moment[i],
+              phi_m.dot(moment_[i].theta.cwiseProduct(sigma_moment_)), &observer_[i]);
       estimate_.moment_offset_radps2[i] += observer_[i];
     }
   }

@@ -21,9 +21,10 @@
 // fix, which the commands answer within a tick and so would bias the fit (closed-loop
 // identification; tests/test_model_error.cpp), are mostly kept out. The rotation
 // differences the gyros' rates, far quieter.
-// With moment_observer_hz, what the fitted rotation model still leaves of each tick's
-// residual is low-passed (the moment observer) and added to the moment offset: it follows
-// moments faster than the memory, the regression the slow part and the gains.
+// With moment_observer_hz (force_observer_hz), what the applied correction still leaves of
+// each tick's rotation residual (the body z translation residual) is low-passed, the
+// observer, and added to the moment (force) offset: it follows what changes faster than
+// the memory, the regression the slow part and the gains.
 // Errors of the effectiveness (Lb, Ma, Xa, Yb, Zcol, Nped, Ncol), of the inertia and mass
 // (which scale the cable's part) and slowly varying residual forces and moments (wind
 // through Mu, Mv; an unknown trim) are all of this form.
