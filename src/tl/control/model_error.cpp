@@ -27,6 +27,7 @@ ModelErrorEstimator::ModelErrorEstimator(const HelicopterParams& model, const Ro
     throw std::invalid_argument("controller robust: " + key + ": " + what);
   };
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!positive(p.memory_s)) bad("memory_s", "must be finite and > 0");
   if (!positive(p.max_gain_error) || p.max_gain_error >= 1.0) bad("max_gain_error", "must lie in (0, 1)");
   if (!positive(p.max_force_offset_mps2)) bad("max_force_offset_mps2", "must be finite and > 0");
@@ -34,27 +35,22 @@ ModelErrorEstimator::ModelErrorEstimator(const HelicopterParams& model, const Ro
   if (!positive(p.prior_gain_sigma)) bad("prior_gain_sigma", "must be finite and > 0");
   if (!positive(p.prior_offset_sigma)) bad("prior_offset_sigma", "must be finite and > 0");
   if (!positive(p.noise_sigma)) bad("noise_sigma", "must be finite and > 0");
-  if (!(std::isfinite(p.warmup_s) && p.warmup_s >= 0.0)) bad("warmup_s", "must be finite and >= 0");
-  if (!(std::isfinite(p.translation_filter_hz) && p.translation_filter_hz >= 0.0)) {
-    bad("translation_filter_hz", "must be finite and >= 0");
-  }
-  if (!(std::isfinite(p.moment_observer_hz) && p.moment_observer_hz >= 0.0)) {
-    bad("moment_observer_hz", "must be finite and >= 0");
-  }
+  if (!non_negative(p.warmup_s)) bad("warmup_s", "must be finite and >= 0");
+  if (!non_negative(p.translation_filter_hz)) bad("translation_filter_hz", "must be finite and >= 0");
+  if (!non_negative(p.moment_observer_hz)) bad("moment_observer_hz", "must be finite and >= 0");
   if (!positive(p.max_moment_observer_radps2)) bad("max_moment_observer_radps2", "must be finite and > 0");
-  if (!(std::isfinite(p.force_observer_hz) && p.force_observer_hz >= 0.0)) {
-    bad("force_observer_hz", "must be finite and >= 0");
-  }
+  if (!non_negative(p.force_observer_hz)) bad("force_observer_hz", "must be finite and >= 0");
   if (!positive(p.max_force_observer_mps2)) bad("max_force_observer_mps2", "must be finite and > 0");
   if (!positive(dt_s)) throw std::invalid_argument("controller robust: the tick must be > 0 s");
   if (!(std::isfinite(model.m) && model.m > 0.0 && model.Ixx > 0.0 && model.Iyy > 0.0 && model.Izz > 0.0)) {
     throw std::invalid_argument("controller robust: model.m, Ixx, Iyy, Izz: must be > 0");
   }
   lambda_ = std::exp(-dt_s / p.memory_s);
-  const double corner_radps = 2.0 * std::numbers::pi * p.translation_filter_hz;
-  filter_gain_ = p.translation_filter_hz > 0.0 ? 1.0 - std::exp(-corner_radps * dt_s) : 1.0;
-  observer_gain_ = 1.0 - std::exp(-2.0 * std::numbers::pi * p.moment_observer_hz * dt_s);
-  force_observer_gain_ = 1.0 - std::exp(-2.0 * std::numbers::pi * p.force_observer_hz * dt_s);
+  // A first-order low-pass's per-tick gain at a corner of hz (0 at 0 Hz).
+  const auto per_tick_gain = [dt_s](double hz) { return 1.0 - std::exp(-(2.0 * std::numbers::pi * hz) * dt_s); };
+  filter_gain_ = p.translation_filter_hz > 0.0 ? per_tick_gain(p.translation_filter_hz) : 1.0;
+  observer_gain_ = per_tick_gain(p.moment_observer_hz);
+  force_observer_gain_ = per_tick_gain(p.force_observer_hz);
   const double gs = p.prior_gain_sigma, gb = p.max_gain_error;
   sigma_force_ = Eigen::Vector3d(p.prior_offset_sigma, gs, gs);
   sigma_moment_ = Eigen::Vector4d(p.prior_offset_sigma, gs, gs, gs);
