@@ -5,7 +5,7 @@
 // robust-estimator-noise, -latency and -sea, robust-recovery.yaml,
 // robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory, robust-attitude,
 // -attitude-100, robust-latency-fine and paper-real) are run whole, in process, on two
-// threads: 6,678 runs, about 65 s on a 2-core VM (150 s on a 2.0 GHz one).
+// threads: 6,678 runs, about 65 s on a 2-core VM (150-215 s on a 2.0 GHz one).
 // Most are before and after: the tension plan, its state_gain, the estimator's forgetting
 // and filter, the x/y hold's capture, the sea's hold, height gains and memory, or the
 // attitude loop's gains, each off and on. Each test asserts the envelope those studies
