@@ -1,7 +1,8 @@
 # The paper's case on the robust autopilot (issue 13): paper-long's transient-aware HLC and
 # x/y hold, over a model corrected in flight by the model-error estimator (controller.hlc
 # robust, controller.robust; docs/robust.md) and its tension planned over a deck period
-# (controller.robust.tension_plan; docs/robust.md, "The tension plan"), its attitude loop at
+# (controller.robust.tension_plan; docs/robust.md, "The tension plan") from the deck
+# estimator's first half second ("The plan's start"), its attitude loop at
 # 5 rad/s rather than the paper's 3 (docs/robust.md, "The attitude loop"), for 60 s.
 name: paper-robust
 description: paper case on the robust autopilot (model corrected in flight), 60 s
@@ -35,6 +36,7 @@ controller:
   robust:
     tension_plan:
       enabled: true
+      start_when_warm: true   # from 0.5 s, not 2.1 s: docs/robust.md, "The plan's start"
 output:
   rate_hz: 50
 metrics:

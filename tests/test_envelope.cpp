@@ -1,11 +1,11 @@
 // The robust autopilot's envelope (issue 13; CTest label "envelope"): the shipped studies
 // of items 1 to 8 (studies/robust-mismatch-single.yaml, robust-mismatch-joint-10
-// and -20, robust-deck-band.yaml and -parts, robust-deck-amplitude and -heave,
-// robust-noise.yaml, robust-plan-state-noise.yaml and robust-plan-state-latency.yaml,
+// and -20, robust-deck-band.yaml and -parts, robust-plan-start, robust-deck-amplitude and
+// -heave, robust-noise.yaml, robust-plan-state-noise.yaml and robust-plan-state-latency.yaml,
 // robust-estimator-noise, -latency and -sea, robust-recovery.yaml,
 // robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory, robust-attitude,
 // -attitude-100, robust-latency-fine and paper-real) are run whole, in process, on two
-// threads: 6,678 runs, about 65 s on a 2-core VM (150-215 s on a 2.0 GHz one).
+// threads: 6,726 runs, about 65 s on a 2-core VM (150-215 s on a 2.0 GHz one).
 // Most are before and after: the tension plan, its state_gain, the estimator's forgetting
 // and filter, the x/y hold's capture, the sea's hold, height gains and memory, or the
 // attitude loop's gains, each off and on. Each test asserts the envelope those studies
@@ -133,21 +133,35 @@ TEST(Envelope, Item3DeckBand) {
   EXPECT_GE(s.Count(Plan(true, kAtt + " <= 0.5 AND " + band + " IN (0.07, 0.1, 0.225, 0.25, 0.3, 0.5, 0.75, 1.0)")),
             16)
       << "the plan: attitude within 0.5 deg at 0.07, 0.1, 0.225, 0.25, 0.3, 0.5, 0.75 and 1 Hz, both heights";
-  EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 1.25")), 2) << "the plan: excursion_ratio <= 1.25 (the issue asks 24)";
-  EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 2.0")), 11) << "the plan: excursion_ratio <= 2 (the issue asks 1.25)";
+  // Since the plan starts warm (2026-12-18; 2 and 11 before, robust-plan-start below).
+  EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 1.25")), 4) << "the plan: excursion_ratio <= 1.25 (the issue asks 24)";
+  EXPECT_GE(s.Count(Plan(true, "excursion_ratio <= 2.0")), 14) << "the plan: excursion_ratio <= 2 (the issue asks 1.25)";
 
   // What the ratio is made of (robust-deck-band-parts: the plan-on arm with the heave at
   // 0.2 m or none, the metrics over t >= 4 s or the last 10 s). Without the heave and its
-  // start, 16 of 24 reach 1.25; with both, 2.
+  // start, 16 of 24 reach 1.25; with both, 4 (2 before the plan started warm).
   const Study p("robust-deck-band-parts");
   ASSERT_EQ(p.total(), 96);
   const auto parts = [&](double heave, int settle_s) {
     return Is("ship.multisine.heave[0].amp", heave) + Is("metrics.settle_s", settle_s) + "excursion_ratio <= 1.25";
   };
-  EXPECT_GE(p.Count(parts(0.2, 4)), 2) << "the deck band as it is (the issue asks 24)";
-  EXPECT_GE(p.Count(parts(0.2, 50)), 10) << "the deck band, its last 10 s";
-  EXPECT_GE(p.Count(parts(0.0, 4)), 2) << "without the heave";
+  EXPECT_GE(p.Count(parts(0.2, 4)), 4) << "the deck band as it is (the issue asks 24)";
+  EXPECT_GE(p.Count(parts(0.2, 50)), 11) << "the deck band, its last 10 s";
+  EXPECT_GE(p.Count(parts(0.0, 4)), 5) << "without the heave";
   EXPECT_GE(p.Count(parts(0.0, 50)), 16) << "without the heave, the last 10 s";
+
+  // When the plan starts (robust-plan-start: the deck band's plan-on arm, start_when_warm
+  // off and on): warm, from 0.5 s, rather than healthy, one period of the guess later.
+  const Study w("robust-plan-start");
+  ASSERT_EQ(w.total(), 48);
+  const auto warm = [](bool on, const std::string& where) {
+    return Is("controller.robust.tension_plan.start_when_warm", on ? "true" : "false") + where;
+  };
+  EXPECT_GE(w.Count(warm(false, "excursion_ratio <= 1.25")), 2) << "healthy: excursion_ratio <= 1.25";
+  EXPECT_GE(w.Count(warm(true, "excursion_ratio <= 1.25")), 4) << "warm: excursion_ratio <= 1.25 (the issue asks 24)";
+  EXPECT_GE(w.Count(warm(true, "excursion_ratio <= 2.0")), w.Count(warm(false, "excursion_ratio <= 2.0")) + 3)
+      << "warm: excursion_ratio <= 2 at 3 more points (14 against 11)";
+  EXPECT_GE(w.Count(warm(true, kAtt + " <= 0.5")), 21) << "warm: attitude within 0.5 deg (the issue asks 24)";
 }
 
 // Item 3's amplitudes: at 0.5 Hz the deck's roll and pitch from 2.5 to 15 deg (the issue
@@ -161,10 +175,10 @@ TEST(Envelope, Item3DeckAmplitudeAndHeave) {
   // The attitude and the height hold at every amplitude to 15 deg, either arm (0.39 deg and
   // 3.4 mm at worst, 2026-12-18).
   EXPECT_EQ(a.Count(kAtt + " <= 0.5 AND max_abs_z_err_m <= 0.01"), 24) << "attitude 0.5 deg, |z - z_d| 1 cm";
-  // The plan passes to 5 deg at both heights. At 10 deg y is 0.30 and 0.28 m against the
-  // paper's 0.2 (the reference 0.17 and 0.18 m): the excursion, 1.6-1.8 x the reference at
-  // every amplitude, as on the deck band.
-  EXPECT_GE(a.Count(Plan(true, "pass = 1")), 4) << "the plan: the paper's bounds (the issue asks to 10 deg: 8 of 12)";
+  // The plan passes to 5 deg at both heights and 7.5 deg at 2 m. At 10 deg y is 0.26 and
+  // 0.28 m against the paper's 0.2 (the reference 0.17 and 0.18 m): the excursion, 1.5-1.8 x
+  // the reference at every amplitude, as on the deck band.
+  EXPECT_GE(a.Count(Plan(true, "pass = 1")), 5) << "the plan: the paper's bounds (the issue asks to 10 deg: 8 of 12)";
   EXPECT_GE(a.Count(Plan(true, "pass = 1 AND " + amp + " < 0.1")), 4) << "the plan: the paper's bounds to 5 deg";
   EXPECT_EQ(a.Count(Plan(true, "excursion_ratio <= 2.0")), 12) << "the plan: excursion_ratio <= 2 (the issue asks 1.25)";
 
@@ -176,12 +190,13 @@ TEST(Envelope, Item3DeckAmplitudeAndHeave) {
   // on the level deck every bound holds.
   EXPECT_EQ(h.Count(kAtt + " <= 0.5 AND max_abs_z_err_m <= 0.01"), 40) << "attitude 0.5 deg, |z - z_d| 1 cm";
   EXPECT_EQ(h.Count(level + "pass = 1"), 20) << "the level deck: the paper's bounds";
-  // At 5 deg and 1 m every bound holds, the ratio 1.14 with the plan; at 2 m the reference,
-  // 0.44 m, is beyond the paper's 0.4/0.2 m, and the ratio is 1.57-1.65.
+  // At 5 deg and 1 m every bound holds, the ratio 1.04-1.09 with the plan; at 2 m the
+  // reference, 0.44 m, is beyond the paper's 0.4/0.2 m, and the ratio is 1.09-1.13 with the
+  // plan (1.57-1.65 before it started warm), 1.62-1.69 without.
   EXPECT_EQ(h.Count(Is("controller.h_d_m", 1.0) + "pass = 1 AND excursion_ratio <= 1.25 AND " + amp + " > 0"), 10)
       << "5 deg at h_d = 1 m: the paper's bounds and excursion_ratio <= 1.25";
-  EXPECT_EQ(h.Count(Plan(true, "excursion_ratio <= 2.0 AND " + amp + " > 0")), 10)
-      << "the plan at 5 deg: excursion_ratio <= 2 (the issue asks 1.25)";
+  EXPECT_EQ(h.Count(Plan(true, "excursion_ratio <= 1.25 AND " + amp + " > 0")), 10)
+      << "the plan at 5 deg: excursion_ratio <= 1.25 at both heights";
 }
 
 // Item 5: measured sensors at noise x1, x2 and x4, 20 seeds each, paper-measured on the

@@ -154,13 +154,13 @@ struct Fed {
   DeckEstimator deck;
   long long tick = 0;
 };
-Fed FedPaperDeck(const std::vector<std::string>& sets) {
+Fed FedPaperDeck(const std::vector<std::string>& sets, long long last_tick = 400) {
   std::vector<std::string> all = {"controller.robust.tension_plan.enabled=true"};
   all.insert(all.end(), sets.begin(), sets.end());
   Fed f{LoadScenario("paper-robust", all), DeckEstimator(DeckEstimatorParams{}), 0};
   DeckEstimatorParams dp = f.s.sensing.navigator.deck;
   f.deck = DeckEstimator(dp);
-  for (f.tick = 0; f.tick <= 400; ++f.tick) {
+  for (f.tick = 0; f.tick <= last_tick; ++f.tick) {
     const DeckState d = DeckAt(f.s.ship, static_cast<double>(f.tick) * f.s.sim.dt_s);
     for (int c = 0; c < 3; ++c) {
       (void)f.deck.Update(static_cast<DeckChannel>(kDeckX + c), f.tick, d.p_NS_N[c]);
@@ -201,6 +201,26 @@ TEST(TensionPlanner, WithoutStateCostsThePlanIsThePreferenceWithinItsBounds) {
       EXPECT_NEAR(planner.TensionAt(f.tick + k * planner.knot_ticks()), expect, 1e-9) << pref << " knot " << k;
     }
     EXPECT_TRUE(std::isnan(planner.TensionAt(f.tick + kPlanKnots * planner.knot_ticks())));
+  }
+}
+
+TEST(TensionPlanner, StartWhenWarmPlansBeforeTheDecksFrequenciesAreConfirmed) {
+  // The deck estimator is warm once every channel has fused warmup_samples (25, 0.48 s at
+  // 50 Hz) and healthy once the frequencies' hold, one period of the slowest guess (2.09 s
+  // at 3 rad/s), is over as well. The plan waits for healthy unless start_when_warm
+  // (paper-robust's since 2026-12-18).
+  const std::string key = "controller.robust.tension_plan.start_when_warm=";
+  for (const long long last : {10LL, 40LL, 120LL}) {
+    const Fed f = FedPaperDeck({key + "false"}, last);
+    const DeckEstimatorHealth h = f.deck.health(f.tick);
+    const bool want_warm = last >= 24, want_healthy = last >= 105;
+    EXPECT_EQ(h.warm, want_warm) << last;
+    EXPECT_EQ(h.healthy, want_healthy) << last;
+    TensionPlanner waits(f.s.controller, f.s.sim.dt_s);
+    EXPECT_EQ(waits.Plan(f.tick, OverTheAnchor(f, 0.1), f.deck, nullptr, 50.0), want_healthy) << last;
+    const Fed g = FedPaperDeck({key + "true"}, last);
+    TensionPlanner early(g.s.controller, g.s.sim.dt_s);
+    EXPECT_EQ(early.Plan(g.tick, OverTheAnchor(g, 0.1), g.deck, nullptr, 50.0), want_warm) << last;
   }
 }
 

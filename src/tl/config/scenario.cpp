@@ -828,11 +828,14 @@ void ReadController(YamlSection sec, Scenario* s) {
   plan.Number("state_gain", &tp.state_gain, Range::PositiveUpTo(1.0), "1",
               "tension plan, measured sensors: it starts from its last prediction of the state now, moved this "
               "fraction of the way to the navigator's estimate (1: the estimate)");
+  plan.Boolean("start_when_warm", &tp.start_when_warm,
+               "tension plan: starts once the deck estimator has fused estimation.deck.warmup_samples on every "
+               "channel, not waiting for its frequencies' hold (one period of the slowest guess)");
   // The plan's keys act only with it enabled, and only on the robust formulation.
   const bool robust = c.hlc.formulation == HlcFormulation::kRobust;
   if (!robust && plan.Has("enabled")) plan.Warn("enabled", "has no effect: controller.hlc is not robust");
   for (const char* k : {"horizon_s", "horizon_periods", "replan_s", "weight_position", "weight_velocity", "weight_rate",
-                        "weight_pref", "min_tension_N", "follow_weight", "state_gain"}) {
+                        "weight_pref", "min_tension_N", "follow_weight", "state_gain", "start_when_warm"}) {
     if (plan.Has(k) && (!robust || !tp.enabled)) {
       plan.Warn(k, !robust ? "has no effect: controller.hlc is not robust"
                            : "has no effect: controller.robust.tension_plan.enabled is false");

@@ -104,6 +104,11 @@ struct TensionPlanParams {
   double min_tension_N = 10.0;
   double follow_weight = 10.0;
   double state_gain = 0.5;
+  // When the plan starts: once the deck estimator is healthy (false: its frequencies held
+  // for one period of the slowest guess after its first sample, then confirmed), or once
+  // it is warm (true: every channel has fused warmup_samples consistently, the frequencies
+  // still at or near the guess). For a deck whose frequency the guess already has.
+  bool start_when_warm = false;
 };
 
 struct RobustParams {

@@ -181,7 +181,8 @@ bool TensionPlanner::PredictedAt(long long tick, Vec4d* rel) const {
 bool TensionPlanner::Plan(long long tick, const HelicopterEstimate& est, const DeckEstimator& deck,
                           const ModelCorrection* corr, double tension_now_N, double state_gain) {
   const TensionPlanParams& t = params_.hlc.robust.tension_plan;
-  if (!deck.health(tick).healthy) return false;
+  const DeckEstimatorHealth health = deck.health(tick);
+  if (t.start_when_warm ? !health.warm : !health.healthy) return false;
   const double Fmin = t.min_tension_N, Fmax = params_.limits.tension_max_N;
 
   // The horizon: horizon_s, or horizon_periods of the deck's slowest roll or pitch mode, in

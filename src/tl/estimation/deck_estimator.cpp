@@ -423,7 +423,7 @@ DeckEstimatorHealth DeckEstimator::health(long long tick) const {
   DeckEstimatorHealth h;
   h.initialised = true;
   h.rejected = rejected_;
-  bool trusted = true;
+  bool trusted = true, warm = true;
   for (const Channel& ch : ch_) {
     // A channel never fused is stale; one is trusted once warmed up and consistent.
     if (ch.fused == 0) {
@@ -435,8 +435,10 @@ DeckEstimatorHealth DeckEstimator::health(long long tick) const {
     h.max_coast_s = std::max(h.max_coast_s, coast_s);
     if (coast_s > params_.max_coast_s) ++h.stale_channels;
     if (!WarmedUp(ch) || !(ch.nis_avg <= kNisUnhealthy)) trusted = false;
+    if (ch.fused < params_.warmup_samples || !(ch.nis_avg <= kNisUnhealthy)) warm = false;
   }
   h.healthy = h.initialised && h.stale_channels == 0 && trusted;
+  h.warm = h.initialised && h.stale_channels == 0 && warm;
   return h;
 }
 

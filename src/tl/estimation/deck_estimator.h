@@ -102,6 +102,9 @@ const char* ToString(DeckUpdateStatus s);
 struct DeckEstimatorHealth {
   bool healthy = false;
   bool initialised = false;  // every channel has at least one fused sample
+  // healthy but for the frequency hold: every channel has fused warmup_samples, none is
+  // stale and none inconsistent.
+  bool warm = false;
   int stale_channels = 0;    // channels with no fused sample within max_coast_s
   long long rejected = 0;    // samples rejected by the gate, all channels, since Reset
   double max_coast_s = 0.0;  // largest time since a channel's last fused sample (s)
