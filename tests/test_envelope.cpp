@@ -67,6 +67,8 @@ std::string Is(const std::string& key, T value) {
 }
 // The same for a text column (a choice).
 std::string Is(const std::string& key, const char* value) { return "\"" + key + "\" = '" + value + "' AND "; }
+// The same for a boolean key, stored as the text true or false.
+std::string Is(const std::string& key, bool value) { return Is(key, value ? "true" : "false"); }
 
 // The attitude law's gains (controller.attitude, roll's; the grids set all three alike).
 std::string AttitudeGains(int kp, int kd) {
@@ -75,7 +77,7 @@ std::string AttitudeGains(int kp, int kd) {
 
 // The runs of the tension plan's arm (controller.robust.tension_plan off: before; on: after).
 std::string Plan(bool on, const std::string& where) {
-  return Is("controller.robust.tension_plan.enabled", on ? "true" : "false") + where;
+  return Is("controller.robust.tension_plan.enabled", on) + where;
 }
 
 // Item 1: each Table I parameter and r_hc of the plant singly at x0.8 ... x1.2 against the
@@ -155,7 +157,7 @@ TEST(Envelope, Item3DeckBand) {
   const Study w("robust-plan-start");
   ASSERT_EQ(w.total(), 48);
   const auto warm = [](bool on, const std::string& where) {
-    return Is("controller.robust.tension_plan.start_when_warm", on ? "true" : "false") + where;
+    return Is("controller.robust.tension_plan.start_when_warm", on) + where;
   };
   EXPECT_GE(w.Count(warm(false, "excursion_ratio <= 1.25")), 2) << "healthy: excursion_ratio <= 1.25";
   EXPECT_GE(w.Count(warm(true, "excursion_ratio <= 1.25")), 4) << "warm: excursion_ratio <= 1.25 (the issue asks 24)";

@@ -423,9 +423,10 @@ DeckEstimatorHealth DeckEstimator::health(long long tick) const {
   DeckEstimatorHealth h;
   h.initialised = true;
   h.rejected = rejected_;
-  bool trusted = true, warm = true;
+  bool warm = true, held = true;  // every channel sampled enough and consistent; past its frequency hold
   for (const Channel& ch : ch_) {
-    // A channel never fused is stale; one is trusted once warmed up and consistent.
+    // A channel never fused is stale; one is warm once sampled enough and consistent, and
+    // trusted once past its frequency hold as well.
     if (ch.fused == 0) {
       h.initialised = false;
       ++h.stale_channels;
@@ -434,11 +435,11 @@ DeckEstimatorHealth DeckEstimator::health(long long tick) const {
     const double coast_s = std::max(0.0, (tick - ch.tick) * params_.tick_s);
     h.max_coast_s = std::max(h.max_coast_s, coast_s);
     if (coast_s > params_.max_coast_s) ++h.stale_channels;
-    if (!WarmedUp(ch) || !(ch.nis_avg <= kNisUnhealthy)) trusted = false;
     if (ch.fused < params_.warmup_samples || !(ch.nis_avg <= kNisUnhealthy)) warm = false;
+    if (!WarmedUp(ch)) held = false;
   }
-  h.healthy = h.initialised && h.stale_channels == 0 && trusted;
   h.warm = h.initialised && h.stale_channels == 0 && warm;
+  h.healthy = h.warm && held;
   return h;
 }
 
