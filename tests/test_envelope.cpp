@@ -269,8 +269,8 @@ TEST(Envelope, Items5And4And8TheEstimatorsForgettingAndFilter) {
   ASSERT_EQ(latency.total(), 800);
   ASSERT_EQ(sea.total(), 80);
   const auto arm = [](bool on, const std::string& where) {
-    return Is("controller.robust.stabilized_forgetting", on) + Is("controller.robust.translation_filter_hz", on ? 3 : 0) +
-           where;
+    return Is("controller.robust.stabilized_forgetting", on) +
+           Is("controller.robust.translation_filter_hz", on ? 3 : 0) + where;
   };
   const auto x = [](int k) { return "\"sensing.noise_scale\" = " + std::to_string(k); };
   const std::string l20 = "\"controller.latency_s\" = 0.02", l40 = "\"controller.latency_s\" = 0.04";
