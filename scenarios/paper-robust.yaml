@@ -3,7 +3,8 @@
 # robust, controller.robust; docs/robust.md) and its tension planned over a deck period
 # (controller.robust.tension_plan; docs/robust.md, "The tension plan") from the deck
 # estimator's first half second ("The plan's start"), its attitude loop at
-# 5 rad/s rather than the paper's 3 (docs/robust.md, "The attitude loop"), for 60 s.
+# 5 rad/s rather than the paper's 3 (docs/robust.md, "The attitude loop"), with the moment
+# observer at 4 Hz since 2026-12-18, for 60 s.
 name: paper-robust
 description: paper case on the robust autopilot (model corrected in flight), 60 s
 sim:
@@ -34,6 +35,8 @@ controller:
       settle_s: 2
       attitude_deg: 5
   robust:
+    moment_observer_hz: 4   # the moment the corrected model leaves, low-passed: docs/robust.md,
+                            # "The moment observer on the paper's deck"
     tension_plan:
       enabled: true
       start_when_warm: true   # from 0.5 s, not 2.1 s: docs/robust.md, "The plan's start"

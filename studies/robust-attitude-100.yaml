@@ -16,6 +16,7 @@ name: robust-attitude-100
 base: paper-measured
 set:
   controller.hlc: robust
+  controller.robust.moment_observer_hz: 4   # as paper-robust since 2026-12-18 (docs/robust.md)
   controller.robust.tension_plan.enabled: true
   controller.attitude.kp_per_s2: [25, 25, 25]
   controller.attitude.kd_per_s: [10, 10, 10]

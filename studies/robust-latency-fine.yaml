@@ -19,6 +19,7 @@ name: robust-latency-fine
 base: paper-measured
 set:
   controller.hlc: robust
+  controller.robust.moment_observer_hz: 4   # as paper-robust since 2026-12-18 (docs/robust.md)
   controller.robust.tension_plan.enabled: true
   sim.dt_s: 0.01
   controller.dt_llc_s: 0.01

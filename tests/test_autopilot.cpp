@@ -161,6 +161,27 @@ TEST(Autopilot, RobustCarriesLateGyroSamplesToTheTickTheyAreUsedAt) {
   EXPECT_LT(std::sqrt(compensated / late), 0.1);
 }
 
+TEST(Autopilot, MomentObserverPairsLateGyrosWithTheCommandThatActedThen) {
+  // The moment observer with the gyros' age not compensated: every sensor and the loop 20 ms
+  // late (robust-latency's cell), the default noise, 20 s. Its residual is the gyros'
+  // difference quotient less the model under a command; paired with the command of the
+  // tick before rather than of the tick the gyros were measured at, it held the observer's
+  // own correction, late, and 19 of robust-latency's 20 seeds were lost within 20 s (the
+  // attitude 86-90 deg). Paired by the gyros' age, seed 1 holds 0.54 deg; asserted 1 deg.
+  std::vector<std::string> set = {"controller.hlc=robust", "controller.robust.moment_observer_hz=8",
+                                  "controller.robust.compensate_sensor_latency=false",
+                                  "controller.attitude.kp_per_s2=[25, 25, 25]",
+                                  "controller.attitude.kd_per_s=[10, 10, 10]", "controller.latency_s=0.02"};
+  for (const char* sensor : {"ahrs_euler", "gnss_position", "gnss_velocity", "body_rates", "cable_length",
+                             "cable_angles_heli", "cable_angles_deck", "ship_heading"}) {
+    set.push_back(std::string("sensing.") + sensor + ".latency_s=0.02");
+  }
+  const tl::RunResult r = tl::Simulate(tl::LoadScenario("paper-measured", set), nullptr);
+  ASSERT_TRUE(r.ok) << r.reason;
+  std::printf("worst attitude error: %.3f deg\n", r.settled.max_abs_att_err_rad.maxCoeff() / tl::kRadPerDeg);
+  EXPECT_LT(r.settled.max_abs_att_err_rad.maxCoeff(), 1.0 * tl::kRadPerDeg);
+}
+
 // The worst z acceleration of the robust formulation's model correction over 5-20 s of
 // paper-measured at this loop latency (its offset plus its rotor gain times the rotor's part
 // at the command flown): the loop by hand, the autopilot on the sensors, its command

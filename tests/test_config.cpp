@@ -963,10 +963,7 @@ TEST(Hardening, SettingsWithNoEffectAreRefusedOrWarned) {
   EXPECT_TRUE(has(w, "scen.yaml:2: helicopter.tau_f: has no effect: the plant takes the rotor response"));
   EXPECT_TRUE(has(w, "scen.yaml:3: helicopter.Ab: has no effect"));
   w = warnings("controller:\n  hlc: robust\n  robust:\n    moment_observer_hz: 8\n    compensate_sensor_latency: false\n");
-  EXPECT_TRUE(has(w, "scen.yaml:4: controller.robust.moment_observer_hz: with compensate_latency or "
-                     "compensate_sensor_latency false the observer sees its own commands late"));
-  w = warnings("controller:\n  hlc: robust\n  robust:\n    moment_observer_hz: 8\n");
-  EXPECT_TRUE(w.empty()) << "both compensations on (the defaults): no warning";
+  EXPECT_TRUE(w.empty()) << "the observer pairs the late gyros with the command that acted then (test_autopilot)";
   w = warnings("metrics:\n  settle_s: 25\n");
   EXPECT_TRUE(has(w, "metrics.settle_s: is not before the end of the run"));
   for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {

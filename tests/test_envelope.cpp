@@ -4,8 +4,8 @@
 // -heave, robust-noise.yaml, robust-plan-state-noise.yaml and robust-plan-state-latency.yaml,
 // robust-estimator-noise, -latency and -sea, robust-recovery.yaml,
 // robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory, robust-attitude,
-// -attitude-100, robust-latency-fine and paper-real) are run whole, in process, on two
-// threads: 6,726 runs, about 65 s on a 2-core VM (150-215 s on a 2.0 GHz one).
+// -attitude-100, robust-latency-fine and -50, and paper-real) are run whole, in process, on
+// two threads: 6,926 runs, about 65 s on a 2-core VM (150-215 s on a 2.0 GHz one).
 // Most are before and after: the tension plan, its state_gain, the estimator's forgetting
 // and filter, the x/y hold's capture, the sea's hold, height gains and memory, or the
 // attitude loop's gains, each off and on. Each test asserts the envelope those studies
@@ -15,8 +15,9 @@
 // the floors are raised as the autopilot improves, never lowered to let a change through.
 // The exceptions are recorded where they stand: the estimator's forgetting and filter
 // (robust-estimator-*) cost three floors a few runs each while winning more on the same
-// seeds, and the attitude loop's gains cost one (item 6 without capture, 8 -> 6); each
-// message says what it was.
+// seeds, the attitude loop's gains cost one (item 6 without capture, 8 -> 6), and
+// paper-robust's moment observer one (the deck band's last 10 s, 11 -> 10); each message
+// says what it was.
 #include <string>
 
 #include <gtest/gtest.h>
@@ -148,7 +149,9 @@ TEST(Envelope, Item3DeckBand) {
     return Is("ship.multisine.heave[0].amp", heave) + Is("metrics.settle_s", settle_s) + "excursion_ratio <= 1.25";
   };
   EXPECT_GE(p.Count(parts(0.2, 4)), 4) << "the deck band as it is (the issue asks 24)";
-  EXPECT_GE(p.Count(parts(0.2, 50)), 11) << "the deck band, its last 10 s";
+  // (11 before paper-robust's moment observer, 2026-12-18: at 1 m, 0.2 and 0.25 Hz, the
+  // resonance's slow mode then rings into the last 10 s, 1.48 and 2.38; 0.4 Hz gains it.)
+  EXPECT_GE(p.Count(parts(0.2, 50)), 10) << "the deck band, its last 10 s";
   EXPECT_GE(p.Count(parts(0.0, 4)), 5) << "without the heave";
   EXPECT_GE(p.Count(parts(0.0, 50)), 16) << "without the heave, the last 10 s";
 
@@ -318,16 +321,23 @@ TEST(Envelope, Items5And4TheAttitudeLoop) {
   EXPECT_LE(at(9, 6, 4, 0.0, ok_att), 17) << "the paper's gains: noise x4, attitude";
   EXPECT_LE(at(9, 6, 1, 0.04, "pass"), 13) << "the paper's gains: 40 ms";
   EXPECT_LE(at(9, 6, 1, 0.06, ok_att), 2) << "the paper's gains: 60 ms, attitude";
-  // 50 ms, at a 10 ms tick (robust-latency-fine): within 1 deg on 19 of 20 (worst 1.01 deg),
-  // against 8 at the paper's gains.
+  // 50 ms, at a 10 ms tick (robust-latency-fine): within 1 deg on every seed since the moment
+  // observer (worst 0.68 deg; 19 of 20 before it, worst 1.01 deg), against 10 at the paper's
+  // gains (8 before it).
   const Study fine("robust-latency-fine");
   ASSERT_EQ(fine.total(), 400);
   const auto fine_at = [&](int kp, int kd, double latency_s, const std::string& where) {
     return fine.Count(AttitudeGains(kp, kd) + Is("controller.latency_s", latency_s) + where);
   };
   EXPECT_EQ(fine_at(25, 10, 0.04, "pass"), 20) << "10 ms tick, 40 ms";
-  EXPECT_GE(fine_at(25, 10, 0.05, ok_att), 19) << "10 ms tick, 50 ms: attitude within 1 deg (the issue asks 20)";
-  EXPECT_LE(fine_at(9, 6, 0.05, ok_att), 8) << "the paper's gains, 10 ms tick, 50 ms: attitude";
+  EXPECT_EQ(fine_at(25, 10, 0.05, ok_att), 20) << "10 ms tick, 50 ms: attitude within 1 deg";
+  EXPECT_LE(fine_at(9, 6, 0.05, ok_att), 10) << "the paper's gains, 10 ms tick, 50 ms: attitude";
+  // 50 ms on 100 seeds no choice saw (robust-latency-50, campaign seed 3001): the observer
+  // holds every one within 1 deg (worst 0.72 deg); without it 99 (worst 1.07 deg).
+  const Study fifty("robust-latency-50");
+  ASSERT_EQ(fifty.total(), 200);
+  EXPECT_EQ(fifty.Count(Is("controller.robust.moment_observer_hz", 4) + ok_att), 100) << "100 seeds, 50 ms: attitude";
+  EXPECT_GE(fifty.Count(Is("controller.robust.moment_observer_hz", 0) + ok_att), 99) << "without the observer";
   // On 100 seeds no design choice saw (robust-attitude-100, campaign seed 4001).
   const Study hundred("robust-attitude-100");
   ASSERT_EQ(hundred.total(), 900);
@@ -337,7 +347,8 @@ TEST(Envelope, Items5And4TheAttitudeLoop) {
   EXPECT_EQ(h_at(1, 0.0, "pass"), 100) << "100 seeds: noise x1";
   EXPECT_EQ(h_at(1, 0.02, "pass"), 100) << "100 seeds: 20 ms";
   EXPECT_GE(h_at(1, 0.04, "pass"), 99) << "100 seeds: 40 ms";
-  EXPECT_GE(h_at(2, 0.0, "pass"), 95) << "100 seeds: noise x2 (the issue asks every seed; y decides)";
+  EXPECT_GE(h_at(2, 0.0, "pass"), 97) << "100 seeds: noise x2 (the issue asks every seed; y decides; 95 before the "
+                                          "moment observer)";
   EXPECT_EQ(h_at(4, 0.0, ok_att), 100) << "100 seeds: noise x4, attitude within 1 deg";
 }
 

@@ -54,7 +54,8 @@ TEST(ModelError, ConvergesOnAKnownConstantDisturbanceAndTheAttitudeHolds) {
   const tl::Vec3 wind(1.0, 0.0, 0.0);
   const tl::Scenario robust =
       tl::LoadScenario("paper-robust", {"ship.kind=static", "sim.duration_s=30", "controller.xy_hold.max_offset_deg=0",
-                                        "controller.robust.tension_plan.enabled=false"});
+                                        "controller.robust.tension_plan.enabled=false",
+                                        "controller.robust.moment_observer_hz=0"});  // the regression alone
   tl::Autopilot ap(tl::AutopilotParamsOf(robust));
   const double worst_robust = Fly(robust, wind, &ap, 10.0);
   const tl::HelicopterParams& m = robust.plant.heli;
@@ -84,7 +85,8 @@ TEST(ModelError, IdentifiesTheEffectivenessOfAModelThatIsOff) {
   // deck (which excites the rotor's and the cable's parts). The plant's rotor moment is the
   // model's times 1/1.2 in roll, 1/0.8 in pitch, the tail rotor's 1/0.9 in yaw.
   const tl::Scenario s = tl::LoadScenario("paper-robust", {"sim.duration_s=40", "controller.model.Lb=199.2",
-                                                          "controller.model.Ma=65.84", "controller.model.Nped=-92.7"});
+                                                          "controller.model.Ma=65.84", "controller.model.Nped=-92.7",
+                                                          "controller.robust.moment_observer_hz=0"});
   tl::Autopilot ap(tl::AutopilotParamsOf(s));
   (void)Fly(s, tl::Vec3::Zero(), &ap, 0.0);
   const tl::ModelCorrection& c = ap.model_error()->estimate();

@@ -64,8 +64,10 @@ PredictionError Fly(const std::string& name, int latency, const std::vector<std:
 TEST(Predictor, IsThePlantsStateLatencyTicksOnOverADeckAtRest) {
   // The model is the plant (Table I), one RK4 step a tick as the plant's; the estimator's
   // correction is zero-mean noise of rounding here, so it is switched off (warm-up longer
-  // than the run) to make the comparison exact.
-  const PredictionError e = Fly("paper-robust", 3, {"ship.kind=static", "controller.robust.warmup_s=100"});
+  // than the run), and so is the moment observer, which acts from the first interval, to
+  // make the comparison exact.
+  const PredictionError e = Fly("paper-robust", 3,
+                                {"ship.kind=static", "controller.robust.warmup_s=100", "controller.robust.moment_observer_hz=0"});
   EXPECT_LT(e.pos_m, 1e-12);
   EXPECT_LT(e.att_rad, 1e-12);
   EXPECT_LT(e.rate_radps, 1e-11);
@@ -76,7 +78,8 @@ TEST(Predictor, FollowsThePapersDeckWithinTheExtrapolationsError) {
   // The anchor and the deck's attitude extrapolated at constant acceleration over 60 ms of
   // the paper's 0.5 Hz deck: (pi * 0.06)^3 / 6 of 5 deg = 5e-5 rad in attitude, of 0.2 m
   // = 1.1e-4 m in heave; the helicopter's prediction follows through the cable.
-  const PredictionError e = Fly("paper-robust", 3, {"controller.robust.warmup_s=100"});
+  const PredictionError e =
+      Fly("paper-robust", 3, {"controller.robust.warmup_s=100", "controller.robust.moment_observer_hz=0"});
   EXPECT_LT(e.pos_m, 1e-4);
   EXPECT_LT(e.att_rad, 1e-5);
   EXPECT_LT(e.cable_rad, 1e-4);

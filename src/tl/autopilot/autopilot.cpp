@@ -71,10 +71,14 @@ Autopilot::Autopilot(const AutopilotParams& params)
       actuator_state_ = actuator_->SteadyState(current_.servo_cmd);
     }
     // On sensors with their ages compensated, the ring reaches back over the oldest sample
-    // too (the late gyros' interval is regressed under the command that acted then).
-    const bool ages = params.navigator && params.controller.hlc.robust.compensate_sensor_latency;
+    // too (the late gyros' interval is regressed under the command that acted then); and with
+    // the observers on and the ages not compensated, so that their residual pairs the late
+    // gyros with that command too (pair_ages_).
+    const RobustParams& rob = params.controller.hlc.robust;
+    const bool ages = params.navigator && rob.compensate_sensor_latency;
+    pair_ages_ = params.navigator && !ages && (rob.moment_observer_hz > 0.0 || rob.force_observer_hz > 0.0);
     if (ages) ages_.resize(kAgeTicks);
-    sent_.assign(static_cast<size_t>(params.latency_ticks + 1 + (ages ? kAgeTicks : 0)), current_);
+    sent_.assign(static_cast<size_t>(params.latency_ticks + 1 + (ages || pair_ages_ ? kAgeTicks : 0)), current_);
     in_flight_.assign(static_cast<size_t>(params.latency_ticks), current_);
   }
   // Measured mode flies it until the navigator is ready.
@@ -149,7 +153,19 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
     pq_before_ = pq;
   }
   const bool age_compensated = !ages_.empty() && out_.engaged;
-  if (model_error_ && out_.engaged && !age_compensated) {
+  if (model_error_ && out_.engaged && pair_ages_) {
+    // The ages not compensated, the observers on: the samples as they arrived, the rotation's
+    // interval under the command that acted when the gyros were measured. (Under the command
+    // of the tick before, the observer's residual holds its own correction, late: a delayed
+    // loop of gain one, which loses the helicopter from 20 ms.)
+    const long long age_w = SampleAge(in.tick, in.frame->body_rates.measured_tick, in.frame->body_rates.valid);
+    translation_sample_.est = rotation_sample_.est = out_.heli;
+    translation_sample_.l_H = rotation_sample_.l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
+    translation_sample_.command = SentAt(in.tick - 1 - L);
+    rotation_sample_.command = SentAt(in.tick - 1 - L - age_w);
+    (void)model_error_->Update(translation_sample_, rotation_sample_);
+    corr = &model_error_->correction();
+  } else if (model_error_ && out_.engaged && !age_compensated) {
     const Vec3 l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
     const SentCommand& u = SentAt(in.tick - 1 - L);
     (void)model_error_->Update(out_.heli, l_H, u.abc, u.dped, u.tension_N);

@@ -145,6 +145,7 @@ class Autopilot {
   ModelErrorSample translation_sample_, rotation_sample_;  // the estimator's, this tick
   static constexpr int kAgeTicks = kHeliHistoryTicks;
   std::vector<AgeRecord> ages_;
+  bool pair_ages_ = false;  // on sensors, the ages not compensated, an observer on
   // Carries the gyro rates, the attitude and the cable angles of out_ from the ticks they
   // were measured at to `tick`; RecordSampleAges stores this tick's AgeRecord.
   void CompensateSampleAges(long long tick, const SensorFrame& f);

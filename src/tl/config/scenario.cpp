@@ -761,14 +761,6 @@ void ReadController(YamlSection sec, Scenario* s) {
   rob.Boolean("compensate_sensor_latency", &r.compensate_sensor_latency,
               "robust, measured sensors: carry the gyro rates, the attitude and the helicopter-end cable angles "
               "from the tick each was measured at to now, through the model");
-  // The observers take the residual of the command that acted; with a compensation off
-  // they see their own commands late, a delayed loop of unit gain (docs/robust.md, "The air").
-  if ((r.moment_observer_hz > 0.0 || r.force_observer_hz > 0.0) &&
-      (!r.compensate_latency || !r.compensate_sensor_latency)) {
-    rob.Warn(r.moment_observer_hz > 0.0 ? "moment_observer_hz" : "force_observer_hz",
-             "with compensate_latency or compensate_sensor_latency false the observer sees its own commands "
-             "late and can lose the loop (robust-latency at 20 ms: 19 of 20 lost)");
-  }
   r.rotor_dynamics = s->plant.rotor == RotorModel::kFlapping;
   rob.Boolean("rotor_dynamics", &r.rotor_dynamics,
               "robust: send the commands whose tick ends at the flapping, collective and pedal asked, through the "
