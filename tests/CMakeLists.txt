@@ -4,8 +4,11 @@
 # runs the plot and report verbs (PLplot, cairo, fonts) and is labelled "figures" (as is
 # test_stats.cpp, which draws with PLplot: fontconfig's leaks fail LeakSanitizer), and
 # test_golden.cpp (outputs bit for bit against tests/golden/), labelled "golden", and
-# test_envelope.cpp (the robust autopilot's shipped studies of issue 13's items 1 to 6,
-# run whole against the envelope they measured), labelled "envelope".
+# test_envelope.cpp (the robust autopilot's shipped studies of issue 13's items 1 to 8,
+# run whole against the envelope they measured): its tests of items 1, 2, 3, 5's 20 seeds,
+# 6 and 7 as test_envelope, labelled "envelope" (under a minute: the issue asks its label
+# under two), and its 100-seed campaigns and sea studies as test_envelope_studies,
+# labelled "studies" (about two and a half minutes on a 2.0 GHz core pair).
 find_package(PNG REQUIRED)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${_tests})
@@ -23,7 +26,14 @@ foreach(src ${_tests})
   if(name STREQUAL "test_stats")
     target_link_libraries(${name} PRIVATE tl_stats PNG::PNG)
   endif()
-  add_test(NAME ${name} COMMAND ${name})
+  if(name STREQUAL "test_envelope")
+    set(_long "Envelope.Items5And4WhereThePlanStartsOnSensors:Envelope.Items5And4And8TheEstimatorsForgettingAndFilter:Envelope.Items5And4TheAttitudeLoop:Envelope.Item8TheSeaHoldGainsAndMemory")
+    add_test(NAME ${name} COMMAND ${name} --gtest_filter=-${_long})
+    add_test(NAME test_envelope_studies COMMAND ${name} --gtest_filter=${_long})
+    set_tests_properties(test_envelope_studies PROPERTIES LABELS studies)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
   if(name MATCHES "^test_closed_loop")
     set_tests_properties(${name} PROPERTIES LABELS closedloop)
   elseif(name STREQUAL "test_golden")
