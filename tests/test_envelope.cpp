@@ -1,8 +1,9 @@
 // The robust autopilot's envelope (issue 13; CTest label "envelope", and for its 100-seed
 // campaigns and sea studies "studies", as test_envelope_studies: tests/CMakeLists.txt):
 // the shipped studies of items 1 to 8 (studies/robust-mismatch-single.yaml,
-// robust-mismatch-joint-10 and -20, robust-deck-band.yaml and -parts, robust-plan-start, robust-deck-amplitude and
-// -heave, robust-noise.yaml, robust-plan-state-noise.yaml and robust-plan-state-latency.yaml,
+// robust-mismatch-joint-10 and -20, robust-deck-band.yaml and -parts, robust-plan-start,
+// robust-deck-amplitude and -heave, robust-noise.yaml, robust-plan-state-noise.yaml and
+// robust-plan-state-latency.yaml,
 // robust-estimator-noise, -latency and -sea, robust-recovery.yaml,
 // robust-recovery-attitude.yaml, robust-sea-hold, robust-sea-memory, robust-attitude,
 // -attitude-100, robust-latency-fine and -50, and paper-real) are run whole, in process, on

@@ -153,36 +153,32 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
     pq_before_ = pq;
   }
   const bool age_compensated = !ages_.empty() && out_.engaged;
-  if (model_error_ && out_.engaged && pair_ages_) {
-    // The ages not compensated, the observers on: the samples as they arrived, the rotation's
-    // interval under the command that acted when the gyros were measured. (Under the command
-    // of the tick before, the observer's residual holds its own correction, late: a delayed
-    // loop of gain one, which loses the helicopter from 20 ms.)
-    const long long age_w = SampleAge(in.tick, in.frame->body_rates.measured_tick, in.frame->body_rates.valid);
-    translation_sample_.est = rotation_sample_.est = out_.heli;
-    translation_sample_.l_H = rotation_sample_.l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
-    translation_sample_.command = SentAt(in.tick - 1 - L);
-    rotation_sample_.command = SentAt(in.tick - 1 - L - age_w);
-    (void)model_error_->Update(translation_sample_, rotation_sample_);
-    corr = &model_error_->correction();
-  } else if (model_error_ && out_.engaged && !age_compensated) {
+  const bool age_paired = age_compensated || (pair_ages_ && out_.engaged);
+  if (model_error_ && out_.engaged && !age_paired) {
     const Vec3 l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
     const SentCommand& u = SentAt(in.tick - 1 - L);
     (void)model_error_->Update(out_.heli, l_H, u.abc, u.dped, u.tension_N);
     corr = &model_error_->correction();
-  } else if (age_compensated) {
+  } else if (age_paired) {
     // The rotation's interval ended when the gyros were measured: their rates and the
     // attitude as they arrived, the cable as the autopilot flew it then, the command that
-    // acted then. The translation's interval ends now, as the controller flies it.
+    // acted then. The translation's interval ends now, as the controller flies it: with the
+    // ages compensated, each late sample carried to this tick; with them not (pair_ages_, an
+    // observer on), as it arrived. (Under the command of the tick before, an observer's
+    // residual holds its own correction, late: a delayed loop of gain one, which loses the
+    // helicopter from 20 ms.)
     const long long age_w = SampleAge(in.tick, in.frame->body_rates.measured_tick, in.frame->body_rates.valid);
     rotation_sample_.est = out_.heli;
     rotation_sample_.command = SentAt(in.tick - 1 - L - age_w);
-    CompensateSampleAges(in.tick, *in.frame);
+    if (age_compensated) CompensateSampleAges(in.tick, *in.frame);
     translation_sample_.est = out_.heli;
     translation_sample_.l_H = UnitFromAngles(out_.cable.alpha_rad, out_.cable.beta_rad);
     translation_sample_.command = SentAt(in.tick - 1 - L);
-    const AgeRecord& then = ages_[static_cast<size_t>((in.tick - age_w) % kAgeTicks)];
-    rotation_sample_.l_H = age_w > 0 && then.tick == in.tick - age_w ? then.l_flown_H : translation_sample_.l_H;
+    rotation_sample_.l_H = translation_sample_.l_H;
+    if (age_compensated) {
+      const AgeRecord& then = ages_[static_cast<size_t>((in.tick - age_w) % kAgeTicks)];
+      if (age_w > 0 && then.tick == in.tick - age_w) rotation_sample_.l_H = then.l_flown_H;
+    }
     (void)model_error_->Update(translation_sample_, rotation_sample_);
     corr = &model_error_->correction();
   }
