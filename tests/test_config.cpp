@@ -964,6 +964,11 @@ TEST(Hardening, SettingsWithNoEffectAreRefusedOrWarned) {
   EXPECT_TRUE(has(w, "scen.yaml:3: helicopter.Ab: has no effect"));
   w = warnings("controller:\n  hlc: robust\n  robust:\n    moment_observer_hz: 8\n    compensate_sensor_latency: false\n");
   EXPECT_TRUE(w.empty()) << "the observer pairs the late gyros with the command that acted then (test_autopilot)";
+  w = warnings("plant:\n  contact:\n    enabled: true\n");
+  EXPECT_TRUE(has(w, "sim.plant_substeps: 1 RK4 step(s) of sim.dt_s = 0.02 s are coarser than the 2.5 ms"));
+  w = warnings("sim:\n  plant_substeps: 8\nplant:\n  contact:\n    enabled: true\n");
+  EXPECT_TRUE(w.empty()) << "8 steps of 2.5 ms resolve the contact (docs/contact.md)";
+  ExpectBad("plant:\n  contact:\n    back_m: 0.6\n", 0, "plant.contact.back_m", "must be < plant.contact.front_m");
   w = warnings("metrics:\n  settle_s: 25\n");
   EXPECT_TRUE(has(w, "metrics.settle_s: is not before the end of the run"));
   for (const tl::BuiltinScenario& b : tl::BuiltinScenarios()) {
@@ -981,11 +986,13 @@ TEST(Keys, EveryKeyIsDeclaredOnceWithAUnitRuleAndLoads) {
     // The unit rule: a suffix names the unit, and the unit column agrees with it.
     for (const auto& [suffix, unit] : {std::pair{"_s", "s"}, std::pair{"_m", "m"}, std::pair{"_deg", "deg"},
                                        std::pair{"_hz", "Hz"}, std::pair{"_N", "N"}, std::pair{"_rad", "rad"}}) {
-      if (k.path.ends_with(suffix) && !k.path.ends_with("_per_sqrt_s") && !k.path.ends_with("_per_s")) {
+      if (k.path.ends_with(suffix) && !k.path.ends_with("_per_sqrt_s") && !k.path.ends_with("_per_s") &&
+          !k.path.ends_with("_per_m")) {
         EXPECT_EQ(k.unit, unit) << k.path;
       }
     }
-    for (const auto& [suffix, unit] : {std::pair{"_per_s", "1/s"}, std::pair{"_per_s2", "1/s^2"}}) {
+    for (const auto& [suffix, unit] : {std::pair{"_per_s", "1/s"}, std::pair{"_per_s2", "1/s^2"},
+                                       std::pair{"_N_per_m", "N/m"}, std::pair{"_Ns_per_m", "N s/m"}}) {
       if (k.path.ends_with(suffix)) {
         EXPECT_EQ(k.unit, unit) << k.path;
       }

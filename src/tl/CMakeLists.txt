@@ -12,7 +12,7 @@ target_link_libraries(tl_ship PUBLIC tl_common PRIVATE GSL::gsl)
 add_library(tl_environment environment/wind.cpp)
 target_link_libraries(tl_environment PUBLIC tl_common)
 
-add_library(tl_plant plant/plant.cpp plant/servos.cpp plant/winch.cpp)
+add_library(tl_plant plant/plant.cpp plant/contact.cpp plant/servos.cpp plant/winch.cpp)
 target_link_libraries(tl_plant PUBLIC tl_model tl_ship tl_environment)
 
 add_library(tl_control control/llc.cpp control/hlc.cpp control/model_error.cpp control/predictor.cpp

@@ -433,6 +433,23 @@ void ReadPlant(YamlSection sec, PlantParams* p) {
   wi.Number("slack_takeup_mps", &w.slack_takeup_mps, Range::NonNegative(), "m/s",
             "while the rope is slack the drive reels in at this speed, its integrator reset (0: off, the tension loop alone) [decision]");
   wi.Finish();
+
+  // The skids against the deck (docs/contact.md).
+  YamlSection co = sec.Child("contact");
+  SkidContactParams& sc = p->contact;
+  co.Boolean("enabled", &sc.enabled, "the skids touch the deck: compliant contact and stick-slip friction at their ends");
+  co.Number("half_track_m", &sc.half_track_m, Range::Positive(), "m", "skids at y = +-half_track_m from the CoM (body axes)");
+  co.Number("front_m", &sc.front_m, Range::Any(), "m", "skids' front ends at x = front_m from the CoM");
+  co.Number("back_m", &sc.back_m, Range::Any(), "m", "skids' back ends at x = back_m from the CoM (< front_m)");
+  co.Number("height_m", &sc.height_m, Range::Positive(), "m", "skids' bottom at z = height_m below the CoM");
+  co.Number("stiffness_N_per_m", &sc.stiffness_N_per_m, Range::Positive(), "N/m", "normal stiffness, per contact point");
+  co.Number("damping_Ns_per_m", &sc.damping_Ns_per_m, Range::NonNegative(), "N s/m", "normal damping, per contact point");
+  co.Number("friction", &sc.friction, Range::NonNegative(), "1", "Coulomb friction coefficient mu of skid on deck");
+  co.Number("stick_stiffness_N_per_m", &sc.stick_stiffness_N_per_m, Range::Positive(), "N/m",
+            "stick spring tying a point to the deck while it sticks, per contact point");
+  co.Number("stick_damping_Ns_per_m", &sc.stick_damping_Ns_per_m, Range::NonNegative(), "N s/m",
+            "stick damper, per contact point");
+  co.Finish();
   sec.Finish();
   if (sec.describing()) return;
 
@@ -441,6 +458,7 @@ void ReadPlant(YamlSection sec, PlantParams* p) {
     ValidateServoParams(p->servos);
     p->winch = MakeWinchPlant(wc);
     if (p->rotor == RotorModel::kFlapping) ValidateRotorModel(p->heli);
+    ValidateSkidContact(p->contact);
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     const bool names_key = m.starts_with("plant.");
@@ -1281,6 +1299,14 @@ Scenario ReadScenario(const YAML::Node& root, YamlContext* ctx, const std::strin
                                           NumberText(std::max(modes.fastest_radps, modes.fastest_open_radps)) +
                                           " rad/s at " + NumberText(L0) + " m): at least " + std::to_string(needed));
     }
+  }
+  // The skids' contact is resolved to 1% at plant steps up to 2.5 ms (docs/contact.md's
+  // step study); coarser RK4 steps load but are warned of.
+  if (s.plant.contact.enabled && s.plant.integrator == PlantIntegrator::kRk4 &&
+      dt / s.plant.substeps > 2.5e-3 * (1.0 + 1e-9)) {
+    sim.Warn("plant_substeps", std::to_string(s.plant.substeps) + " RK4 step(s) of " + Is("sim.dt_s", dt, "s") +
+                                   " are coarser than the 2.5 ms the skids' contact is resolved at (plant.contact; "
+                                   "docs/contact.md)");
   }
   s.output_every = TicksOf(out, "rate_hz", 1.0 / s.output_rate_hz, dt, 1, 1000000000000LL, sim);
   if (s.open_loop.empty()) {

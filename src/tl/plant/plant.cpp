@@ -50,14 +50,20 @@ PlantStatus CheckState(const StateVec& x) {
 // The rigid body's derivative for the inputs applied (the flapping and tension the plant
 // applies): the wrench, Newton-Euler in body axes (E2), the kinematics (E3) and the yaw
 // damper. trig, R_NH: the state's attitude; l_H: the cable's direction; v_wind_N: the
-// air's velocity (m/s, N), which the aerodynamic terms see the helicopter's relative to.
+// air's velocity (m/s, N), which the aerodynamic terms see the helicopter's relative to;
+// contact: the skids' wrench (may be null: none).
 void RigidBodyDerivative(const HelicopterParams& p, const StateVec& x, const EulerTrig& trig, const Mat3& R_NH,
-                         const Vec3& l_H, const Inputs& applied, const Vec3& v_wind_N, StateVec* x_dot) {
+                         const Vec3& l_H, const Inputs& applied, const Vec3& v_wind_N, StateVec* x_dot,
+                         const SkidContactResult* contact = nullptr) {
   const Vec3 v_H = VelH(x), w_H = RateH(x);
   const double r_fb = x[idx::kRfb];
   // The aerodynamic terms see the air-relative velocity; still air leaves v_H as it is.
   const Vec3 v_air_H = v_wind_N.isZero(0.0) ? v_H : Vec3(v_H - R_NH.transpose() * v_wind_N);
-  const Wrench wr = BodyWrench(p, R_NH, v_air_H, w_H, r_fb, applied, l_H);
+  Wrench wr = BodyWrench(p, R_NH, v_air_H, w_H, r_fb, applied, l_H);
+  if (contact != nullptr) {
+    wr.force_H += contact->force_H;
+    wr.moment_H += contact->moment_H;
+  }
   *x_dot = RigidBodyStateDerivative(p, trig, R_NH, v_H, w_H, r_fb, wr);
 }
 
@@ -133,11 +139,11 @@ WinchStatus WinchAtState(const PlantParams& params, const StateVec& x, const Mat
 
 bool IsTruthPlant(const PlantParams& p) {
   return p.rotor == RotorModel::kFlapping || p.cable == CableModel::kElastic || p.substeps > 1 ||
-         p.integrator == PlantIntegrator::kDopri5;
+         p.integrator == PlantIntegrator::kDopri5 || p.contact.enabled;
 }
 
 ExtraVec ExtraStatesHeldBy(const PlantParams& params, const StateVec& x, const Vec3& p_NS_N, double dlon, double dlat,
-                           double tension_N) {
+                           double tension_N, const DeckSurface* surface) {
   ExtraVec e = ExtraVec::Zero();
   if (params.rotor == RotorModel::kFlapping) {
     e.segment<4>(xidx::kRotor) = RotorSteadyState(params.heli, dlat, dlon, RateH(x)[0], RateH(x)[1]);
@@ -146,12 +152,19 @@ ExtraVec ExtraStatesHeldBy(const PlantParams& params, const StateVec& x, const V
     const StateGeometry g(params.heli, x, p_NS_N);
     e.segment<3>(xidx::kWinch) = WinchStateAtTension(params.winch, g.cable.length_m, tension_N);
   }
+  if (params.contact.enabled && surface != nullptr) {
+    // Every anchor under its point: the stick springs start unstretched.
+    StickAnchors anchors = StickAnchors::Zero();
+    SlipStickAnchors(params.contact, PosN(x), RotationFromEuler(Euler(x)), *surface, SkidContactResult{}, &anchors);
+    e.segment<2 * kSkidPoints>(xidx::kContact) = anchors;
+  }
   return e;
 }
 
 PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u,
                             const Vec3& p_NS_N, const Vec3& v_NS_N, StateVec* x_dot, ExtraVec* e_dot,
-                            PlantOutputs* out, const WinchRegime& regime, const Vec3& v_wind_N) {
+                            PlantOutputs* out, const WinchRegime& regime, const Vec3& v_wind_N,
+                            const DeckSurface* surface) {
   const HelicopterParams& p = params.heli;
   if (!e.allFinite()) return PlantStatus::kNonFinite;
   if (const PlantStatus st = CheckState(x); st != PlantStatus::kOk) return st;
@@ -185,11 +198,20 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
   } else {
     applied.tension_N = std::max(u.tension_N, 0.0);
   }
-  RigidBodyDerivative(p, x, g.trig, R_NH, cable.l_H, applied, v_wind_N, x_dot);
+
+  // The skids against the deck, their stick anchors held.
+  SkidContactResult contact;
+  const bool touches = params.contact.enabled && surface != nullptr;
+  if (touches) {
+    contact = SkidContact(params.contact, PosN(x), R_NH, VelH(x), w_H, *surface,
+                          e.segment<2 * kSkidPoints>(xidx::kContact));
+  }
+  RigidBodyDerivative(p, x, g.trig, R_NH, cable.l_H, applied, v_wind_N, x_dot, touches ? &contact : nullptr);
 
   if (out != nullptr) {
     out->cable = cable;
     out->applied_tension_N = applied.tension_N;
+    out->contact = contact;
   }
   return x_dot->allFinite() && e_dot->allFinite() ? PlantStatus::kOk : PlantStatus::kNonFinite;
 }
@@ -219,21 +241,35 @@ struct TruthPoint {
   ExtraVec e_dot;
   CableGeometry cable;
   WinchOutputs winch;
+  SkidContactResult contact;
 };
 
-// What surrounds the helicopter over a step: the deck, and the wind held over it (m/s, N).
+// What surrounds the helicopter over a step: the deck, the wind held over it (m/s, N), and
+// whether the skids can touch the deck (plant.contact).
 struct Surroundings {
   const DeckMotionParams& deck;
   const Vec3& v_wind_N;
+  bool contact = false;
 };
 
-// The anchor's position and velocity at one time, and the wind.
+// The anchor's position and velocity at one time, and the wind; with contact, the deck's
+// whole surface.
 struct AnchorAt {
   Vec3 p_NS_N, v_NS_N, v_wind_N;
+  bool contact = false;
+  DeckSurface surface;
   AnchorAt() = default;
-  AnchorAt(const Surroundings& env, double t_s) : v_wind_N(env.v_wind_N) {
-    DeckAnchorMotionAt(env.deck, t_s, &p_NS_N, &v_NS_N);
+  AnchorAt(const Surroundings& env, double t_s) : v_wind_N(env.v_wind_N), contact(env.contact) {
+    if (contact) {
+      surface = DeckSurfaceOf(DeckAt(env.deck, t_s));
+      p_NS_N = surface.p_NS_N;
+      v_NS_N = surface.v_NS_N;
+    } else {
+      DeckAnchorMotionAt(env.deck, t_s, &p_NS_N, &v_NS_N);
+    }
   }
+  // The surface TruthDerivative takes (null without contact).
+  const DeckSurface* Surface() const { return contact ? &surface : nullptr; }
 };
 
 // Fills pt's derivative and winch outputs at its state in regime, the anchor at a.
@@ -241,10 +277,25 @@ PlantStatus Evaluate(const PlantParams& params, const Inputs& u, const AnchorAt&
                      TruthPoint* pt) {
   PlantOutputs po;
   const PlantStatus s =
-      TruthDerivative(params, pt->x, pt->e, u, a.p_NS_N, a.v_NS_N, &pt->x_dot, &pt->e_dot, &po, regime, a.v_wind_N);
+      TruthDerivative(params, pt->x, pt->e, u, a.p_NS_N, a.v_NS_N, &pt->x_dot, &pt->e_dot, &po, regime, a.v_wind_N,
+                      a.Surface());
   pt->cable = po.cable;
   pt->winch = po.winch;
+  pt->contact = po.contact;
   return s;
+}
+
+// Between steps, at pt (its derivative and contact filled, the anchor at a): the skids'
+// stick anchors slipped (SlipStickAnchors), and pt's derivative again when a pushing point's
+// anchor moved. Nothing without contact.
+PlantStatus SlipAnchors(const PlantParams& params, const Inputs& u, const AnchorAt& a, const WinchRegime& regime,
+                        TruthPoint* pt) {
+  if (!params.contact.enabled) return PlantStatus::kOk;
+  StickAnchors anchors = pt->e.segment<2 * kSkidPoints>(xidx::kContact);
+  const bool slipped = SlipStickAnchors(params.contact, PosN(pt->x), RotationFromEuler(Euler(pt->x)), a.surface,
+                                        pt->contact, &anchors);
+  pt->e.segment<2 * kSkidPoints>(xidx::kContact) = anchors;
+  return slipped ? Evaluate(params, u, a, regime, pt) : PlantStatus::kOk;
 }
 
 // The winch's outputs alone at (x, e) in regime, the anchor at a (the geometry and the
@@ -270,15 +321,15 @@ PlantStatus Rk4Segment(const PlantParams& params, const Inputs& u, const WinchRe
   const StateVec& x = p0.x;
   const ExtraVec& e = p0.e;
   if ((s = TruthDerivative(params, x + 0.5 * h * p0.x_dot, e + 0.5 * h * p0.e_dot, u, mid.p_NS_N, mid.v_NS_N, &k2,
-                           &j2, nullptr, regime, mid.v_wind_N)) != PlantStatus::kOk) {
+                           &j2, nullptr, regime, mid.v_wind_N, mid.Surface())) != PlantStatus::kOk) {
     return s;
   }
   if ((s = TruthDerivative(params, x + 0.5 * h * k2, e + 0.5 * h * j2, u, mid.p_NS_N, mid.v_NS_N, &k3, &j3,
-                           nullptr, regime, mid.v_wind_N)) != PlantStatus::kOk) {
+                           nullptr, regime, mid.v_wind_N, mid.Surface())) != PlantStatus::kOk) {
     return s;
   }
   if ((s = TruthDerivative(params, x + h * k3, e + h * j3, u, end.p_NS_N, end.v_NS_N, &k4, &j4, nullptr,
-                           regime, end.v_wind_N)) != PlantStatus::kOk) {
+                           regime, end.v_wind_N, end.Surface())) != PlantStatus::kOk) {
     return s;
   }
   *x1 = x + (h / 6.0) * (p0.x_dot + 2.0 * k2 + 2.0 * k3 + k4);
@@ -347,6 +398,7 @@ void EndOutputs(const PlantParams& params, const Inputs& u, const TruthPoint& p,
     out->applied_tension_N = AppliedTension(params, p.x, g.R_NH, g.cable, p.e, u, a.v_NS_N);
   }
   out->winch = p.winch;
+  out->contact = p.contact;
   out->cable_switches = counts.cable_switches;
   out->torque_switches = counts.torque_switches;
   out->steps = counts.steps;
@@ -387,7 +439,7 @@ PlantStatus Dopri5Segment(const PlantParams& params, const Surroundings& env, co
   const AnchorAt end(env, t0_s + h);
   const auto stage = [&](double c, const StateVec& xs, const ExtraVec& es, StateVec* k, ExtraVec* j) {
     const AnchorAt a = c == 1.0 ? end : AnchorAt(env, t0_s + c * h);
-    return TruthDerivative(params, xs, es, u, a.p_NS_N, a.v_NS_N, k, j, nullptr, regime, a.v_wind_N);
+    return TruthDerivative(params, xs, es, u, a.p_NS_N, a.v_NS_N, k, j, nullptr, regime, a.v_wind_N, a.Surface());
   };
   using namespace dp;
   if ((s = stage(c2, x + h * a21 * k1, e + h * a21 * j1, &k2, &j2)) != PlantStatus::kOk) return s;
@@ -457,6 +509,7 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
   p0->e = *e;
   if ((s = Evaluate(params, u, AnchorAt(env, t), {}, p0)) != PlantStatus::kOk) return s;
   WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
+  if (env.contact && (s = SlipAnchors(params, u, AnchorAt(env, t), regime, p0)) != PlantStatus::kOk) return s;
   // The error's weights: the drum's speed counts as the cable speed it makes (r w, m/s),
   // like the helicopter's velocity; every other state in its own unit.
   ExtraVec e_weight = ExtraVec::Ones();
@@ -516,6 +569,7 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
       regime = p0->winch.state_regime;
       if ((s = Evaluate(params, u, AnchorAt(env, tt), regime, p0)) != PlantStatus::kOk) return s;
     }
+    if (env.contact && (s = SlipAnchors(params, u, AnchorAt(env, tt), regime, p0)) != PlantStatus::kOk) return s;
     h = std::min(h * grow, h_max);
     h_free = clipped ? std::max(h_free, h) : h;
     clipped = false;
@@ -536,7 +590,7 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t, double dt,
                          const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out, double first_step_s,
                          const Vec3& v_wind_N) {
-  const Surroundings env{deck, v_wind_N};
+  const Surroundings env{deck, v_wind_N, params.contact.enabled};
   if (params.integrator == PlantIntegrator::kDopri5) {
     return TruthDopri5Step(params, env, t, dt, u, first_step_s, x, e, out);
   }
@@ -554,6 +608,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   AnchorAt a1(env, t);
   if ((s = Evaluate(params, u, a1, {}, p0)) != PlantStatus::kOk) return s;
   WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
+  if ((s = SlipAnchors(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
   for (int i = 0; i < n; ++i) {
     // One RK4 step of h from t + i h, the deck's anchor at its start (the last step's
     // end), middle and end.
@@ -565,8 +620,9 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
       return s;
     }
     if (!rope) {
-      if (!last && (s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
+      if ((!last || env.contact) && (s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
       std::swap(p0, p1);
+      if ((s = SlipAnchors(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
       continue;
     }
 
@@ -607,6 +663,12 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     if (!last && p0->winch.state_regime != regime) {
       regime = p0->winch.state_regime;
       if ((s = Evaluate(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
+    }
+    // With contact, the end's contact for the anchors' slip (the last step's end has only
+    // the winch).
+    if (env.contact) {
+      if (last && (s = Evaluate(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
+      if ((s = SlipAnchors(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
     }
   }
   // What the plant applies at the step's end: the cable and its tension (for the counters;

@@ -6,6 +6,7 @@
 #include "tl/common/types.h"
 #include "tl/model/helicopter_model.h"
 #include "tl/model/rotor.h"
+#include "tl/plant/contact.h"
 #include "tl/plant/servos.h"
 #include "tl/plant/winch.h"
 #include "tl/ship/deck_motion.h"
@@ -34,6 +35,7 @@ struct PlantParams {
   WinchPlant winch;        // the elastic cable and the winch, validated (MakeWinchPlant)
   bool servos_enabled = false;  // plant.servos.enabled: the commands pass through ServoStep
   ServoParams servos;
+  SkidContactParams contact;  // plant.contact: the skids against the deck (off: no contact)
   int substeps = 1;        // RK4 sub-steps per sim.dt_s (sim.plant_substeps)
   PlantIntegrator integrator = PlantIntegrator::kRk4;
   double tolerance = 1e-8;  // Dormand-Prince: local error per step, max over the states of
@@ -41,11 +43,13 @@ struct PlantParams {
 };
 
 // The truth plant's states beyond the rigid body's 13: the rotor's [a, b, c, d] (rad;
-// zero and unused with the quasi-static rotor) and the winch's [drum speed (rad/s),
-// paid-out length (m), tension-error integral (N s)] (zero and unused with the ideal cable).
-using ExtraVec = Eigen::Matrix<double, 7, 1>;
+// zero and unused with the quasi-static rotor), the winch's [drum speed (rad/s),
+// paid-out length (m), tension-error integral (N s)] (zero and unused with the ideal cable)
+// and the skids' stick anchors (StickAnchors, m in deck axes; zero and unused without
+// contact; discrete: held over a step, slipped between steps).
+using ExtraVec = Eigen::Matrix<double, 7 + 2 * kSkidPoints, 1>;
 namespace xidx {
-inline constexpr int kRotor = 0, kWinch = 4;
+inline constexpr int kRotor = 0, kWinch = 4, kContact = 7;
 }
 // True when the plant has states beyond the rigid body's or sub-steps (TruthRk4Step).
 bool IsTruthPlant(const PlantParams& p);
@@ -53,9 +57,10 @@ bool IsTruthPlant(const PlantParams& p);
 // The truth plant's own states held by a command at the rigid-body state x over the anchor
 // p_NS_N: the rotor at its steady state for the cyclic dlon, dlat at x's body rates
 // (flapping), the winch at rest holding tension_N (> 0) at x's cable length (elastic);
+// the stick anchors under the skids (contact, over surface, which must then be given);
 // zero where the plant has no such states.
 ExtraVec ExtraStatesHeldBy(const PlantParams& params, const StateVec& x, const Vec3& p_NS_N, double dlon, double dlat,
-                           double tension_N);
+                           double tension_N, const DeckSurface* surface = nullptr);
 
 // Straight cable from the attachment point A_H = p_NH_N + R_NH r_HC to the anchor A_S.
 struct CableGeometry {
@@ -76,6 +81,7 @@ struct PlantOutputs {
   int steps = 0;                   // TruthRk4Step: accepted steps (RK4: sub-steps, one more a switch)
   int rejected_steps = 0;          // TruthRk4Step: Dormand-Prince's steps redone smaller
   double next_step_s = 0.0;        // TruthRk4Step, Dormand-Prince: the step to try first next tick
+  SkidContactResult contact;       // the skids' contact at the step's end (plant.contact; else none)
 };
 
 CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const Mat3& R_NH,
@@ -103,11 +109,13 @@ PlantStatus Rk4Step(const PlantParams& params, const DeckMotionParams& deck, dou
 // and the elastic cable's tension (plant.cable elastic; the winch follows u.tension_N),
 // and the derivative of the extra states. v_NS_N: the anchor's velocity (m/s); regime:
 // the winch's, from the state or held over a step (WinchRegime).
+// surface: the deck's plane (its anchor the same as p_NS_N), which the skids touch
+// (plant.contact; with it null or contact off, no contact force).
 // Statuses as PlantDerivative, and kNonFinite for a winch that cannot go on.
 PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const ExtraVec& e, const Inputs& u,
                             const Vec3& p_NS_N, const Vec3& v_NS_N, StateVec* x_dot, ExtraVec* e_dot,
                             PlantOutputs* out = nullptr, const WinchRegime& regime = {},
-                            const Vec3& v_wind_N = kStillAir);
+                            const Vec3& v_wind_N = kStillAir, const DeckSurface* surface = nullptr);
 
 // The tension the tether applies at the state (x, e) with the command u held (N, >= 0):
 // the rope's (plant.cable elastic, from its stretch and stretch rate), or the command

@@ -146,8 +146,9 @@ class Loop {
     // holding that tension (or the preferred one), the servos at that command.
     const Inputs start = autopilot_ ? autopilot_->trim() : Inputs{};
     if (IsTruthPlant(s.plant)) {
+      const DeckSurface surface0 = DeckSurfaceOf(DeckAt(s.ship, 0.0));
       e_ = ExtraStatesHeldBy(s.plant, x_, DeckAnchorAt(s.ship, 0.0), start.a, start.b,
-                             start.tension_N > 0.0 ? start.tension_N : s.controller.hlc.tension_pref_N);
+                             start.tension_N > 0.0 ? start.tension_N : s.controller.hlc.tension_pref_N, &surface0);
     }
     if (s.plant.servos_enabled) servo_ = InitialServoState(s.plant.servos, {start.a, start.b, start.dcol, start.dped});
   }
@@ -466,7 +467,7 @@ class Loop {
   const bool open_loop_, measured_;
   const double max_att_err_rad_;
   StateVec x_;
-  ExtraVec e_ = ExtraVec::Zero();   // the truth plant's rotor and winch states
+  ExtraVec e_ = ExtraVec::Zero();   // the truth plant's rotor, winch and stick-anchor states
   double plant_step_s_ = 0.0;       // Dormand-Prince: the step to try first (0: the largest)
   const bool air_moves_ = AirMoves(s_);
   const Vec3 air_offset_N_ = AirVelocityOffset_N(s_);
