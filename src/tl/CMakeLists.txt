@@ -25,7 +25,7 @@ target_link_libraries(tl_control PUBLIC tl_model)
 add_library(tl_sensors sensors/sensor_channel.cpp sensors/sensor_suite.cpp)
 target_link_libraries(tl_sensors PUBLIC tl_common)
 
-add_library(tl_estimation estimation/tether_geometry.cpp estimation/heli_estimator.cpp
+add_library(tl_estimation estimation/tether_geometry.cpp estimation/heli_estimator.cpp estimation/deck_predictor.cpp
             estimation/deck_estimator.cpp estimation/navigator.cpp)
 target_link_libraries(tl_estimation PUBLIC tl_common)
 

@@ -62,7 +62,7 @@ Autopilot::Autopilot(const AutopilotParams& params)
     if (tp.enabled) {
       planner_.emplace(params.controller, params.dt_s);
       replan_ticks_ = std::max(1LL, std::llround(tp.replan_s / params.dt_s));
-      if (!params.navigator) plan_deck_.emplace(params.plan_deck);
+      if (!params.navigator) truth_deck_.emplace(params.plan_deck);
     }
     if (params.controller.hlc.robust.rotor_dynamics) {
       // The servos and the rotor at rest at the trim.
@@ -81,6 +81,12 @@ Autopilot::Autopilot(const AutopilotParams& params)
     sent_.assign(static_cast<size_t>(params.latency_ticks + 1 + (ages || pair_ages_ ? kAgeTicks : 0)), current_);
     in_flight_.assign(static_cast<size_t>(params.latency_ticks), current_);
   }
+  // The deck predictor, on the navigator's deck estimator or (truth mode) its own.
+  if (params.deck_predictor.enabled) {
+    predictor_.emplace(params.deck_predictor, params.dt_s);
+    forecast_.resize(1);
+    if (!params.navigator && !truth_deck_) truth_deck_.emplace(params.plan_deck);
+  }
   // Measured mode flies it until the navigator is ready.
   if (params.navigator) {
     nav_.emplace(*params.navigator);
@@ -92,7 +98,7 @@ Autopilot::Autopilot(const AutopilotParams& params)
 }
 
 AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
-  out_.engaged_now = out_.hlc_updated = out_.llc_updated = false;
+  out_.engaged_now = out_.hlc_updated = out_.llc_updated = out_.forecast_updated = false;
   if (!trim_ok_) return AutopilotStatus::kTrimNotUsable;
 
   // What it flies on: the navigator's estimates from the samples, or the ones given. It
@@ -125,12 +131,17 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
                        std::max(std::abs(att_err[0]), std::abs(att_err[1])) > xy.capture_attitude_rad));
     capture_inside_since_ = -1;
   }
-  // Truth mode's tension plan: the true deck into its deck estimator.
-  if (plan_deck_) {
+  // Truth mode's tension plan and deck predictor: the true deck into their deck estimator.
+  if (truth_deck_) {
     for (int c = 0; c < 3; ++c) {
-      (void)plan_deck_->Update(static_cast<DeckChannel>(kDeckX + c), in.tick, in.deck.p_NS_N[c]);
-      (void)plan_deck_->Update(static_cast<DeckChannel>(kDeckRoll + c), in.tick, in.deck.euler_rad[c]);
+      (void)truth_deck_->Update(static_cast<DeckChannel>(kDeckX + c), in.tick, in.deck.p_NS_N[c]);
+      (void)truth_deck_->Update(static_cast<DeckChannel>(kDeckRoll + c), in.tick, in.deck.euler_rad[c]);
     }
+  }
+  // The deck's forecast, every update_s.
+  if (predictor_ && in.tick % predictor_->update_ticks() == 0) {
+    (void)predictor_->Forecast(nav_ ? nav_->deck() : *truth_deck_, in.tick, &forecast_[0]);
+    out_.forecast_updated = true;
   }
 
   // The robust formulation: the interval just ended, under the command that acted over it
@@ -211,7 +222,7 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
       TensionPreference plan;
       const TensionPreference* prefer = nullptr;
       if (planner_) {
-        const DeckEstimator& de = nav_ ? nav_->deck() : *plan_deck_;
+        const DeckEstimator& de = nav_ ? nav_->deck() : *truth_deck_;
         const long long acts = in.tick + L;
         if (in.tick % replan_ticks_ == 0 || !planner_->planned()) {
           // On sensors from the last plan's prediction moved state_gain toward the

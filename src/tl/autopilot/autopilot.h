@@ -28,6 +28,7 @@
 #include "tl/control/model_error.h"
 #include "tl/control/predictor.h"
 #include "tl/control/tension_planner.h"
+#include "tl/estimation/deck_predictor.h"
 #include "tl/estimation/navigator.h"
 
 namespace tl {
@@ -46,9 +47,12 @@ struct AutopilotParams {
   // Set: measured mode, the navigator turns the SensorFrame into estimates. Unset: truth
   // mode, the input carries the estimates themselves (a perfect navigator).
   std::optional<NavigatorParams> navigator;
-  // Truth mode with controller.robust.tension_plan: the deck estimator the plan predicts the
-  // deck through, fed the true deck each tick (measured mode: the navigator's).
+  // Truth mode with controller.robust.tension_plan or the deck predictor: the deck estimator
+  // they predict the deck through, fed the true deck each tick (measured mode: the
+  // navigator's).
   DeckEstimatorParams plan_deck;
+  // controller.deck_predictor: the deck's forecast every update_s (off unless enabled).
+  DeckPredictorParams deck_predictor;
 };
 
 // What the autopilot receives on one tick. Measured mode reads frame and r_fb; truth mode
@@ -84,6 +88,7 @@ struct AutopilotOutput {
   bool hlc_updated = false;    // the HLC solved on this tick (hlc() is its solution)
   bool llc_updated = false;    // the LLC updated: a new command on this tick
   bool capturing = false;      // the x/y hold's capture is on (controller.xy_hold.capture)
+  bool forecast_updated = false;  // the deck predictor forecast on this tick (deck_forecast())
   HelicopterEstimate heli;     // the helicopter it flew on at this tick
   DeckState deck;              // the deck it flew on at this tick
   CableMeasurement cable;      // the cable it flew on at this tick
@@ -114,6 +119,8 @@ class Autopilot {
   // controller.robust.tension_plan: the planner (null without it).
   const TensionPlanner* tension_planner() const { return planner_ ? &*planner_ : nullptr; }
   bool measured() const { return nav_.has_value(); }
+  // controller.deck_predictor: its last forecast (null without it).
+  const DeckForecast* deck_forecast() const { return forecast_.empty() ? nullptr : &forecast_[0]; }
   // The hover trim from its own model alone (at rest, cable straight down, preferred
   // tension): measured mode flies it until the navigator is ready (trim_usable: it is
   // finite; always true in truth mode).
@@ -156,11 +163,14 @@ class Autopilot {
   static long long SampleAge(long long tick, long long measured_tick, bool valid);
   void RecordSampleAges(long long tick);
   std::vector<SentCommand> sent_, in_flight_;
-  // controller.robust.tension_plan: the planner, its replan period (ticks) and, in truth
-  // mode, its own deck estimator.
+  // controller.robust.tension_plan: the planner and its replan period (ticks); in truth mode
+  // with the plan or the deck predictor, their own deck estimator.
   std::optional<TensionPlanner> planner_;
   long long replan_ticks_ = 1;
-  std::optional<DeckEstimator> plan_deck_;
+  std::optional<DeckEstimator> truth_deck_;
+  // controller.deck_predictor: the predictor and its last forecast (one, sized at construction).
+  std::optional<DeckPredictor> predictor_;
+  std::vector<DeckForecast> forecast_;
   // controller.xy_hold.capture: the tick the helicopter came within near_m (-1: not within).
   long long capture_inside_since_ = -1;
   // controller.robust.rotor_dynamics: the model of the servos and the rotor, and their state

@@ -738,6 +738,22 @@ void ReadController(YamlSection sec, Scenario* s) {
     cap.Finish();
   }
   xy.Finish();
+  // The deck-motion predictor and its quiet-period index (docs/landing.md).
+  YamlSection pr = sec.Child("deck_predictor");
+  DeckPredictorParams& dp = s->deck_predictor;
+  pr.Boolean("enabled", &dp.enabled, "forecast the deck's heave, roll and pitch every update_s, and its quiet periods");
+  pr.Number("horizon_s", &dp.horizon_s, Range::PositiveUpTo(1e3), "s", "how far ahead it forecasts (at most 400 steps)");
+  pr.Number("step_s", &dp.step_s, Range::PositiveUpTo(kMaxPeriodS), "s",
+            "between forecast points, a whole multiple of sim.dt_s");
+  pr.Number("update_s", &dp.update_s, Range::PositiveUpTo(kMaxPeriodS), "s",
+            "between forecasts, a whole multiple of sim.dt_s");
+  pr.Number("heave_rate_limit_mps", &dp.heave_rate_limit_mps, Range::Positive(), "m/s",
+            "quiet index: the heave rate that counts 1");
+  degrees(pr, "roll_limit_deg", &dp.roll_limit_rad, 90.0, "quiet index: the deck roll that counts 1");
+  degrees(pr, "pitch_limit_deg", &dp.pitch_limit_rad, 90.0, "quiet index: the deck pitch that counts 1");
+  pr.Number("quiet_index", &dp.quiet_index, Range::Positive(), "1",
+            "the deck is quiet while (w/w_lim)^2 + (phi/phi_lim)^2 + (theta/theta_lim)^2 is at most this");
+  pr.Finish();
   YamlSection rob = sec.Child("robust");
   RobustParams& r = c.hlc.robust;
   rob.Number("memory_s", &r.memory_s, Range::PositiveUpTo(1e6), "s",
@@ -1430,6 +1446,7 @@ AutopilotParams AutopilotParamsOf(const Scenario& s) {
   p.dt_s = s.sim.dt_s;
   p.latency_ticks = s.latency_ticks;
   p.plan_deck = s.sensing.navigator.deck;
+  p.deck_predictor = s.deck_predictor;
   return p;
 }
 

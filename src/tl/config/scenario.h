@@ -62,6 +62,7 @@ struct Scenario {
   WindParams wind;
   double wind_height_m = 10.0;
   ControllerParams controller;
+  DeckPredictorParams deck_predictor;  // controller.deck_predictor
   std::uint64_t seed = 1;   // the run's seed: every random draw derives from it
   SensingConfig sensing;
   double dt_llc_s = 0.02, dt_hlc_s = 0.02;  // controller periods (the paper's dT_L)

@@ -132,6 +132,7 @@ class Loop {
       if (measured_) p.navigator = s.sensing.navigator;
       autopilot_.emplace(p);
       command_ = u_ = autopilot_->output().command;
+      if (s.deck_predictor.enabled) InitPrediction(s.deck_predictor);
       // A delayed loop: until the first command arrives the actuators hold the hover trim.
       if (s.latency_ticks > 0) {
         pending_.assign(static_cast<size_t>(s.latency_ticks), autopilot_->trim());
@@ -208,6 +209,46 @@ class Loop {
   }
 
  private:
+  // The deck prediction's horizons: 1, 2, 4, 8 s and the predictor's own, those within it,
+  // each at its forecast point.
+  void InitPrediction(const DeckPredictorParams& p) {
+    DeckPredictionStats& st = res_.prediction;
+    st.enabled = true;
+    const int last = static_cast<int>(std::floor(p.horizon_s / p.step_s + 1e-9));
+    for (double h : {1.0, 2.0, 4.0, 8.0, p.horizon_s}) {
+      const int m = std::min(last, static_cast<int>(std::lround(h / p.step_s)));
+      if (h > p.horizon_s + 1e-9 || (!st.points.empty() && m <= st.points.back())) continue;
+      st.points.push_back(m);
+      st.horizons_s.push_back(m * p.step_s);
+    }
+    const size_t n = st.points.size();
+    st.samples.assign(n, 0);
+    st.heave_sq.assign(n, 0.0);
+    st.heave_rate_sq.assign(n, 0.0);
+    st.roll_sq.assign(n, 0.0);
+    st.pitch_sq.assign(n, 0.0);
+  }
+  // A forecast made now: against the true deck at each horizon within the run.
+  void AddForecast(const DeckForecast& f) {
+    DeckPredictionStats& st = res_.prediction;
+    ++st.forecasts;
+    if (!f.valid) return;
+    ++st.valid;
+    st.quiet_now += f.index[0] <= s_.deck_predictor.quiet_index;
+    for (size_t j = 0; j < st.points.size(); ++j) {
+      const double t = t_ + st.horizons_s[j];
+      if (t > s_.sim.duration_s + 1e-9) continue;
+      const DeckState truth = DeckAt(s_.ship, t);
+      const DeckState& d = f.deck[static_cast<size_t>(st.points[j])];
+      const auto sq = [](double e) { return e * e; };
+      ++st.samples[j];
+      st.heave_sq[j] += sq(d.p_NS_N[2] - truth.p_NS_N[2]);
+      st.heave_rate_sq[j] += sq(d.v_NS_N[2] - truth.v_NS_N[2]);
+      st.roll_sq[j] += sq(d.euler_rad[0] - truth.euler_rad[0]);
+      st.pitch_sq[j] += sq(d.euler_rad[1] - truth.euler_rad[1]);
+    }
+  }
+
   // One tick; false when the run ends here.
   bool Tick() {
     t_ = static_cast<double>(k_) * s_.sim.dt_s;
@@ -325,6 +366,7 @@ class Loop {
     }
     if (st == AutopilotStatus::kHlcInvalidInput) return Stop(ToString(st));
     const AutopilotOutput& out = autopilot_->output();
+    if (out.forecast_updated) AddForecast(*autopilot_->deck_forecast());
     if (out.hlc_updated) {
       // A limit counts as saturating when the solve sits on it (for F: away from its
       // preferred value, which may itself be a limit).
@@ -798,6 +840,28 @@ nlohmann::json SummaryObject(const Scenario& s, const RunResult& r) {
   j["cyclic_map"] = s.controller.cyclic_map == CyclicMap::kStaticGain ? "static_gain" : "identity";
   j["h_d_m"] = s.controller.h_d_m;
   j["r_hc_m"] = {s.plant.heli.r_HC_H[0], s.plant.heli.r_HC_H[1], s.plant.heli.r_HC_H[2]};
+  // The deck predictor's forecasts against the true deck: RMS errors by horizon.
+  if (r.prediction.enabled) {
+    const DeckPredictionStats& p = r.prediction;
+    std::vector<double> heave, heave_rate, roll, pitch;
+    for (size_t i = 0; i < p.points.size(); ++i) {
+      const double n = static_cast<double>(p.samples[i]);
+      const auto rms = [n](double sum_sq) { return n > 0 ? std::sqrt(sum_sq / n) : std::nan(""); };
+      heave.push_back(rms(p.heave_sq[i]));
+      heave_rate.push_back(rms(p.heave_rate_sq[i]));
+      roll.push_back(rms(p.roll_sq[i]) * kDegPerRad);
+      pitch.push_back(rms(p.pitch_sq[i]) * kDegPerRad);
+    }
+    j["deck_prediction"] = {{"forecasts", p.forecasts},
+                            {"valid_forecasts", p.valid},
+                            {"quiet_now_fraction", p.valid > 0 ? static_cast<double>(p.quiet_now) / p.valid : 0.0},
+                            {"horizons_s", p.horizons_s},
+                            {"samples", p.samples},
+                            {"heave_rms_m", heave},
+                            {"heave_rate_rms_mps", heave_rate},
+                            {"roll_rms_deg", roll},
+                            {"pitch_rms_deg", pitch}};
+  }
   // The loader's warnings (settings with no effect), one line each.
   j["warnings"] = s.warnings;
   return j;

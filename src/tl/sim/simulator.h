@@ -24,6 +24,19 @@ namespace tl {
 inline constexpr std::array<const char*, kNumDeckChannels> kDeckChannelNames = {
     "x", "y", "z", "roll", "pitch", "yaw"};
 
+// controller.deck_predictor: its forecasts against the true deck (summary.json
+// "deck_prediction"). At each horizon (1, 2, 4, 8 s and the predictor's own, those within
+// it), the sums of the squared errors of the heave (m), heave rate (m/s), roll and pitch
+// (rad) over the valid forecasts whose point there is within the run.
+struct DeckPredictionStats {
+  bool enabled = false;
+  long long forecasts = 0, valid = 0, quiet_now = 0;  // made, on a healthy estimate, quiet at once
+  std::vector<double> horizons_s;
+  std::vector<int> points;  // the forecast's point at each horizon
+  std::vector<long long> samples;
+  std::vector<double> heave_sq, heave_rate_sq, roll_sq, pitch_sq;
+};
+
 struct RunResult {
   bool ok = true;                 // false: the run diverged (see reason)
   std::string reason;             // why it stopped, or "completed"
@@ -54,6 +67,7 @@ struct RunResult {
   // Measured runs: the deck filter's frequency estimates at the end (Hz), per channel
   // (x, y, z, roll, pitch, yaw) and mode; NaN where the mode is not used.
   std::array<std::array<double, kDeckMaxModes>, kNumDeckChannels> deck_freq_hz;
+  DeckPredictionStats prediction;
   RunResult() { for (auto& c : deck_freq_hz) c.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
 
