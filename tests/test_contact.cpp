@@ -12,6 +12,7 @@
 #include "tl/plant/contact.h"
 #include "tl/plant/plant.h"
 #include "tl/ship/deck_motion.h"
+#include "tl/sim/metrics.h"
 
 namespace {
 
@@ -263,6 +264,61 @@ TEST(Contact, StepStudyOfADropOnThePapersDeck) {
     }
     last_err = err;
   }
+}
+
+TEST(Contact, TheFirstTouchIsScoredFromTheStateJustBeforeIt) {
+  // Mass and gravity alone, dropped from 10 cm over the anchor onto a static deck, at 20 ms
+  // ticks of 8 sub-steps: the first touch's start is just before the skids meet the deck
+  // (within the 2.5 ms sub-step), its sink rate sqrt(2 g 0.1) = 1.40 m/s to g h, and nothing
+  // else to score: no lateral speed, no mismatch, over the anchor. The skids' damping ratio
+  // of 0.19 (a restitution near 0.54) bounces it: 3 touches in 0.5 s.
+  tl::PlantParams p = ContactPlant(8);
+  NoAerodynamics(&p.heli);
+  const tl::DeckMotionParams deck;
+  Start st = AtRestOver(p, deck, 0.1);
+  int touches = 0;
+  tl::TouchScore score;
+  double touch_t = -1.0;
+  for (long k = 0; k < 25; ++k) {
+    tl::PlantOutputs po;
+    ASSERT_EQ(tl::TruthRk4Step(p, deck, k * 0.02, 0.02, tl::Inputs{}, &st.x, &st.e, &po), tl::PlantStatus::kOk);
+    if (po.touches > 0 && touches == 0) {
+      touch_t = po.touch_t_s;
+      score = tl::ScoreTouch(po.touch_x, tl::DeckAt(deck, po.touch_t_s));
+    }
+    touches += po.touches;
+  }
+  EXPECT_EQ(touches, 3);
+  const double g = p.heli.g_mps2, t_fall = std::sqrt(2 * 0.1 / g), h = 0.02 / 8;
+  EXPECT_LE(touch_t, t_fall + 1e-12);
+  EXPECT_GT(touch_t, t_fall - h);
+  EXPECT_NEAR(score.sink_rate_mps, std::sqrt(2 * g * 0.1), g * h);
+  EXPECT_NEAR(score.lateral_speed_mps, 0.0, 1e-12);
+  EXPECT_NEAR(score.roll_mismatch_rad, 0.0, 1e-12);
+  EXPECT_NEAR(score.pitch_mismatch_rad, 0.0, 1e-12);
+  EXPECT_NEAR(score.position_error_m, 0.0, 1e-12);
+}
+
+TEST(Contact, TheScoreIsRelativeToTheMovingDeck) {
+  // A deck heaving up at 0.3 m/s (N's z down: -0.3) and rolling at 0.1 rad/s about x, level
+  // now; the helicopter 0.6 m above the anchor and 0.2 m aft of it, rolled 2 deg, pitched
+  // -1 deg, moving at (0.2, 0, 1.0) m/s. The deck's point under the CoM moves at
+  // v_S + w x r = (0, 0.06, -0.3): relative (0.2, -0.06, 1.3), so a sink of 1.3 m/s and a
+  // lateral speed of |(0.2, -0.06)|; the mismatch is its attitude; the position error 0.2 m.
+  tl::DeckState d;
+  d.v_NS_N = tl::Vec3(0.0, 0.0, -0.3);
+  d.euler_rate_radps = tl::Vec3(0.1, 0.0, 0.0);
+  tl::StateVec x = tl::StateVec::Zero();
+  x.segment<3>(tl::idx::kPos) = tl::Vec3(-0.2, 0.0, -0.6);
+  const double deg = std::numbers::pi / 180;
+  x.segment<3>(tl::idx::kEuler) = tl::Vec3(2 * deg, -1 * deg, 0.0);
+  x.segment<3>(tl::idx::kVel) = tl::RotationFromEuler(tl::Euler(x)).transpose() * tl::Vec3(0.2, 0.0, 1.0);
+  const tl::TouchScore t = tl::ScoreTouch(x, d);
+  EXPECT_NEAR(t.sink_rate_mps, 1.3, 1e-12);
+  EXPECT_NEAR(t.lateral_speed_mps, std::hypot(0.2, 0.06), 1e-12);
+  EXPECT_NEAR(t.roll_mismatch_rad, 2 * deg, 1e-15);
+  EXPECT_NEAR(t.pitch_mismatch_rad, -1 * deg, 1e-15);
+  EXPECT_NEAR(t.position_error_m, 0.2, 1e-12);
 }
 
 }  // namespace

@@ -201,12 +201,12 @@ PlantStatus TruthDerivative(const PlantParams& params, const StateVec& x, const 
 
   // The skids against the deck, their stick anchors held.
   SkidContactResult contact;
-  const bool touches = params.contact.enabled && surface != nullptr;
-  if (touches) {
+  const bool skids = params.contact.enabled && surface != nullptr;
+  if (skids) {
     contact = SkidContact(params.contact, PosN(x), R_NH, VelH(x), w_H, *surface,
                           e.segment<2 * kSkidPoints>(xidx::kContact));
   }
-  RigidBodyDerivative(p, x, g.trig, R_NH, cable.l_H, applied, v_wind_N, x_dot, touches ? &contact : nullptr);
+  RigidBodyDerivative(p, x, g.trig, R_NH, cable.l_H, applied, v_wind_N, x_dot, skids ? &contact : nullptr);
 
   if (out != nullptr) {
     out->cable = cable;
@@ -297,6 +297,29 @@ PlantStatus SlipAnchors(const PlantParams& params, const Inputs& u, const Anchor
   pt->e.segment<2 * kSkidPoints>(xidx::kContact) = anchors;
   return slipped ? Evaluate(params, u, a, regime, pt) : PlantStatus::kOk;
 }
+
+// A step of the skids from `from` (at t0_s) to `to`: a touch when none touched at its start
+// and one does at its end; the first of a tick's touches is kept with its start.
+struct Touches {
+  int count = 0;
+  double t_s = 0.0;
+  StateVec x = StateVec::Zero();
+  void Step(int from_touching, const StateVec& from_x, double t0_s, int to_touching) {
+    if (from_touching != 0 || to_touching == 0) return;
+    if (count++ == 0) {
+      t_s = t0_s;
+      x = from_x;
+    }
+  }
+  void Step(const TruthPoint& from, double t0_s, const TruthPoint& to) {
+    Step(from.contact.touching, from.x, t0_s, to.contact.touching);
+  }
+  void Into(PlantOutputs* out) const {
+    out->touches = count;
+    out->touch_t_s = t_s;
+    out->touch_x = x;
+  }
+};
 
 // The winch's outputs alone at (x, e) in regime, the anchor at a (the geometry and the
 // winch, not the rigid body: for the switches' margins), and the cable (may be null).
@@ -520,6 +543,7 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
   double tt = t, h = first_step_s > 0.0 ? std::min(first_step_s, h_max) : h_max, h_full = h, h_free = h;
   bool to_switch = false, clipped = false;
   WinchRegime next;
+  Touches touches;
   // At the switch to next: count it, go on in it from p0 with the step it cut short.
   const auto take_switch = [&]() {
     cable_switches += next.cable != regime.cable;
@@ -557,6 +581,7 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
       if (h < 1e-9 * dt && (s = take_switch()) != PlantStatus::kOk) return s;
       continue;
     }
+    if (env.contact) touches.Step(*p0, tt, *p1);
     tt += h;
     ++steps;
     std::swap(p0, p1);
@@ -579,6 +604,7 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
     EndOutputs(params, u, *p0, AnchorAt(env, t_end), rope && p0->winch.state_regime == regime,
                {cable_switches, torque_switches, steps, rejected}, out);
     out->next_step_s = std::min(h_free, h_max);
+    touches.Into(out);
   }
   *x = p0->x;
   *e = p0->e;
@@ -609,6 +635,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   if ((s = Evaluate(params, u, a1, {}, p0)) != PlantStatus::kOk) return s;
   WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
   if ((s = SlipAnchors(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
+  Touches touches;
   for (int i = 0; i < n; ++i) {
     // One RK4 step of h from t + i h, the deck's anchor at its start (the last step's
     // end), middle and end.
@@ -621,6 +648,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     }
     if (!rope) {
       if ((!last || env.contact) && (s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
+      if (env.contact) touches.Step(*p0, t0, *p1);
       std::swap(p0, p1);
       if ((s = SlipAnchors(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
       continue;
@@ -630,6 +658,8 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     // and go on from there in the new ones (the end's derivative is the next step's start;
     // the last step's end needs only the winch).
     double t_seg = t0, h_seg = h;
+    const int start_touching = p0->contact.touching;
+    const StateVec start_x = p0->x;
     for (int switches = 0;; ++switches) {
       if (!last) {
         if ((s = Evaluate(params, u, a1, regime, p1)) != PlantStatus::kOk) return s;
@@ -668,6 +698,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
     // the winch).
     if (env.contact) {
       if (last && (s = Evaluate(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
+      touches.Step(start_touching, start_x, t0, p0->contact.touching);
       if ((s = SlipAnchors(params, u, a1, regime, p0)) != PlantStatus::kOk) return s;
     }
   }
@@ -676,6 +707,7 @@ PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck
   if (out != nullptr) {
     EndOutputs(params, u, *p0, a1, rope && p0->winch.state_regime == regime,
                {cable_switches, torque_switches, n + cable_switches + torque_switches, 0}, out);
+    touches.Into(out);
   }
   *x = p0->x;
   *e = p0->e;

@@ -82,6 +82,12 @@ struct PlantOutputs {
   int rejected_steps = 0;          // TruthRk4Step: Dormand-Prince's steps redone smaller
   double next_step_s = 0.0;        // TruthRk4Step, Dormand-Prince: the step to try first next tick
   SkidContactResult contact;       // the skids' contact at the step's end (plant.contact; else none)
+  // TruthRk4Step, plant.contact: the sub-steps (accepted steps) that began with no skid
+  // touching and ended with one, and the first one's start: its time and state (the
+  // helicopter just before the touch, no contact force yet).
+  int touches = 0;
+  double touch_t_s = 0.0;
+  StateVec touch_x = StateVec::Zero();
 };
 
 CableGeometry ComputeCable(const HelicopterParams& p, const Vec3& p_NH_N, const Mat3& R_NH,

@@ -5,6 +5,24 @@
 
 namespace tl {
 
+TouchScore ScoreTouch(const StateVec& x, const DeckState& deck) {
+  // The deck's frame, and its material point's velocity under the CoM.
+  const EulerTrig deck_trig(deck.euler_rad);
+  const Mat3 R_NS = RotationFromEuler(deck_trig);
+  const Vec3 w_NS_N = R_NS * (EulerRateMatrixInverse(deck_trig) * deck.euler_rate_radps);
+  const Vec3 n_N = R_NS.col(2);  // into the deck
+  const Vec3 r_N = PosN(x) - deck.p_NS_N;
+  const Vec3 v_rel_N = RotationFromEuler(Euler(x)) * VelH(x) - (deck.v_NS_N + w_NS_N.cross(r_N));
+  // Along the normal and in the plane.
+  TouchScore t;
+  t.sink_rate_mps = n_N.dot(v_rel_N);
+  t.lateral_speed_mps = (v_rel_N - t.sink_rate_mps * n_N).norm();
+  t.roll_mismatch_rad = WrapAngle(x[idx::kEuler] - deck.euler_rad[0]);
+  t.pitch_mismatch_rad = WrapAngle(x[idx::kEuler + 1] - deck.euler_rad[1]);
+  t.position_error_m = (r_N - n_N.dot(r_N) * n_N).norm();
+  return t;
+}
+
 TrackingErrors ComputeTrackingErrors(const Vec3& p, const Vec3& e, const DeckState& deck,
                                      double z_ref) {
   TrackingErrors t;

@@ -29,6 +29,18 @@ struct TrackingErrors {
 TrackingErrors ComputeTrackingErrors(const Vec3& p_NH_N, const Vec3& euler_rad,
                                      const DeckState& deck, double z_ref_m);
 
+// A touchdown scored from the helicopter's state x just before the skids touch, against the
+// deck then (docs/landing.md): the CoM's velocity relative to the deck's material point under
+// it, along the deck's normal into the deck (sink rate, m/s) and in its plane (lateral speed,
+// m/s); roll and pitch less the deck's, wrapped (rad); the CoM's distance from the anchor in
+// the deck's plane (m).
+struct TouchScore {
+  double sink_rate_mps = 0.0, lateral_speed_mps = 0.0;
+  double roll_mismatch_rad = 0.0, pitch_mismatch_rad = 0.0;
+  double position_error_m = 0.0;
+};
+TouchScore ScoreTouch(const StateVec& x, const DeckState& deck);
+
 // Root mean square and largest absolute value of an error signal.
 struct RmsMax {
   long long n = 0;

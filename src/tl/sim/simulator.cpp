@@ -249,6 +249,20 @@ class Loop {
     }
   }
 
+  // The skids over a plant step: its touches (the first of the run scored against the deck
+  // then), the contact's force and time.
+  void AddTouches(const PlantOutputs& po) {
+    TouchdownStats& td = res_.touchdown;
+    td.enabled = true;
+    if (po.touches > 0 && td.touches == 0) {
+      td.first_touch_s = po.touch_t_s;
+      td.first = ScoreTouch(po.touch_x, DeckAt(s_.ship, po.touch_t_s));
+    }
+    td.touches += po.touches;
+    td.peak_contact_N = std::max(td.peak_contact_N, po.contact.normal_total_N);
+    if (po.contact.touching > 0) td.contact_s += s_.sim.dt_s;
+  }
+
   // One tick; false when the run ends here.
   bool Tick() {
     t_ = static_cast<double>(k_) * s_.sim.dt_s;
@@ -495,6 +509,7 @@ class Loop {
       res_.plant_rejected_steps += po.rejected_steps;
       res_.cable_switches += po.cable_switches;
       res_.torque_switches += po.torque_switches;
+      if (s_.plant.contact.enabled) AddTouches(po);
     } else {
       const PlantStatus ps = Rk4Step(s_.plant, s_.ship, t_, s_.sim.dt_s, u_, &x_, v_air_N_);
       if (ps != PlantStatus::kOk) return Stop(ToString(ps));
@@ -861,6 +876,20 @@ nlohmann::json SummaryObject(const Scenario& s, const RunResult& r) {
                             {"heave_rate_rms_mps", heave_rate},
                             {"roll_rms_deg", roll},
                             {"pitch_rms_deg", pitch}};
+  }
+  // The skids' touches: the first one's score, the peak force, the time touching.
+  if (s.plant.contact.enabled) {
+    const TouchdownStats& t = r.touchdown;
+    j["touchdown"] = {{"touches", t.touches},
+                      {"first_touch_s", t.first_touch_s},
+                      {"sink_rate_mps", t.first.sink_rate_mps},
+                      {"lateral_speed_mps", t.first.lateral_speed_mps},
+                      {"att_mismatch_deg",
+                       {{"phi", t.first.roll_mismatch_rad * kDegPerRad}, {"theta", t.first.pitch_mismatch_rad * kDegPerRad}}},
+                      {"position_error_m", t.first.position_error_m},
+                      {"peak_contact_force_N", t.peak_contact_N},
+                      {"contact_s", t.contact_s},
+                      {"bounces", std::max(0, t.touches - 1)}};
   }
   // The loader's warnings (settings with no effect), one line each.
   j["warnings"] = s.warnings;

@@ -37,6 +37,20 @@ struct DeckPredictionStats {
   std::vector<double> heave_sq, heave_rate_sq, roll_sq, pitch_sq;
 };
 
+// plant.contact: the skids' touches over the run (summary.json "touchdown"): the count of
+// plant steps that began clear of the deck and ended touching, the first one's time and
+// score (NaN before any), the peak of the total normal force and the time touching, both
+// at the ticks' ends.
+struct TouchdownStats {
+  bool enabled = false;
+  int touches = 0;
+  double first_touch_s = std::numeric_limits<double>::quiet_NaN();
+  TouchScore first{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::quiet_NaN()};
+  double peak_contact_N = 0.0, contact_s = 0.0;
+};
+
 struct RunResult {
   bool ok = true;                 // false: the run diverged (see reason)
   std::string reason;             // why it stopped, or "completed"
@@ -68,6 +82,7 @@ struct RunResult {
   // (x, y, z, roll, pitch, yaw) and mode; NaN where the mode is not used.
   std::array<std::array<double, kDeckMaxModes>, kNumDeckChannels> deck_freq_hz;
   DeckPredictionStats prediction;
+  TouchdownStats touchdown;
   RunResult() { for (auto& c : deck_freq_hz) c.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
 
