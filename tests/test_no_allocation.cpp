@@ -1,4 +1,7 @@
 // The step functions allocate nothing: a counting global operator new around each call.
+#include <cmath>
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "allocation_counter.h"
@@ -6,6 +9,7 @@
 #include "tl/control/hlc.h"
 #include "tl/control/llc.h"
 #include "tl/plant/plant.h"
+#include "tl/estimation/deck_predictor.h"
 #include "tl/estimation/navigator.h"
 #include "tl/estimation/tether_geometry.h"
 #include "tl/sensors/sensor_suite.h"
@@ -73,6 +77,32 @@ TEST(NoAllocation, SensorSuiteAndNavigator) {
   EXPECT_EQ(sensor_faults, 0);
   EXPECT_TRUE(nav.output().ready);
   EXPECT_EQ(allocations, 0);
+}
+
+// The truth plant's step with the skids resting on the deck, and the deck predictor's
+// forecast (issue 14).
+TEST(NoAllocation, SkidContactAndDeckForecast) {
+  tl::PlantParams p;
+  p.contact.enabled = true;
+  p.substeps = 8;
+  const tl::DeckMotionParams deck;  // static
+  const tl::DeckSurface s0 = tl::DeckSurfaceOf(tl::DeckAt(deck, 0.0));
+  tl::StateVec x = tl::StateVec::Zero();
+  x.segment<3>(tl::idx::kPos) = s0.p_NS_N - tl::Vec3(0.0, 0.0, p.contact.height_m - 0.005);  // 5 mm in
+  tl::ExtraVec e = tl::ExtraStatesHeldBy(p, x, s0.p_NS_N, 0.0, 0.0, 0.0, &s0);
+  tl::PlantOutputs po;
+  tl::PlantStatus st = tl::PlantStatus::kNonFinite;
+  EXPECT_EQ(AllocationsDuring([&] { st = tl::TruthRk4Step(p, deck, 0.0, 0.02, tl::Inputs{}, &x, &e, &po); }), 0);
+  EXPECT_EQ(st, tl::PlantStatus::kOk);
+  EXPECT_GT(po.contact.touching, 0);
+  tl::DeckEstimator est{tl::DeckEstimatorParams{}};
+  for (long long k = 0; k < 200; ++k) (void)est.Update(tl::kDeckZ, k, 0.2 * std::sin(0.02 * k));
+  tl::DeckPredictorParams pp;
+  pp.enabled = true;
+  const tl::DeckPredictor predictor(pp, 0.02);
+  auto f = std::make_unique<tl::DeckForecast>();
+  EXPECT_EQ(AllocationsDuring([&] { (void)predictor.Forecast(est, 200, f.get()); }), 0);
+  EXPECT_EQ(f->count, 81);
 }
 
 // The counter itself works.
