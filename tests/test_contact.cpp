@@ -264,6 +264,19 @@ TEST(Contact, StepStudyOfADropOnThePapersDeck) {
     }
     last_err = err;
   }
+  // Dormand-Prince at 1 ms ticks (each at most one step of 1 ms, adapted within it), at two
+  // tolerances: within the same 1% and 1 mm.
+  p.integrator = tl::PlantIntegrator::kDopri5;
+  for (double tol : {1e-6, 1e-8}) {
+    p.tolerance = tol;
+    const Drop d = drop(1e-3);
+    const Drop err{std::abs(d.depth_m - ref.depth_m), std::abs(d.peak_N - ref.peak_N), std::abs(d.z_m - ref.z_m)};
+    std::printf("  dopri5 %.0e: %8.3f (%.1e)          %7.1f (%.1e)          %8.2f (%.1e)\n", tol, 1e3 * d.depth_m,
+                1e3 * err.depth_m, d.peak_N, err.peak_N, 1e3 * d.z_m, 1e3 * err.z_m);
+    EXPECT_LT(err.depth_m, 0.01 * ref.depth_m) << tol;
+    EXPECT_LT(err.peak_N, 0.01 * ref.peak_N) << tol;
+    EXPECT_LT(err.z_m, 1e-3) << tol;
+  }
 }
 
 TEST(Contact, TheFirstTouchIsScoredFromTheStateJustBeforeIt) {
