@@ -30,6 +30,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The CoM's height above the deck's anchor at the end of a run of s from state x (m).
+double in_height(const tl::StateVec& x, const tl::Scenario& s) {
+  return tl::DeckAt(s.ship, static_cast<double>(s.steps) * s.sim.dt_s).p_NS_N[2] - x[2];
+}
+
 tl::AutopilotParams ParamsOf(const tl::Scenario& s) {
   tl::AutopilotParams p = tl::AutopilotParamsOf(s);
   if (s.sensing.mode == tl::SensingMode::kMeasured) p.navigator = s.sensing.navigator;
@@ -126,6 +131,52 @@ TEST(Autopilot, StepsWithoutAllocating) {
               s.controller.hlc.robust.tension_plan.enabled)
         << name;
   }
+}
+
+TEST(Autopilot, FliesACommandedHeightProfileWithItsRateFedForward) {
+  // The height command a landing supervisor will give (SetHeightCommand): paper-robust in
+  // truth, 2 m held to 5 s, then down to 1 m by a half cosine over 10 s (at most 0.16 m/s),
+  // held to 25 s. With the profile's rate and acceleration fed forward the height stays
+  // within 1 cm of it and the attitude within the paper's 0.5 deg; with its height alone
+  // (rate and acceleration zero) the height lags by several centimetres. Without a command
+  // the autopilot holds controller.h_d_m (every built-in's outputs bit for bit).
+  const tl::Scenario s = tl::LoadScenario("paper-robust", {"sim.duration_s=25"});
+  const double pi = 3.14159265358979323846;
+  const auto profile = [&](double t) {
+    if (t < 5.0) return tl::HeightCommand{2.0, 0.0, 0.0};
+    if (t > 15.0) return tl::HeightCommand{1.0, 0.0, 0.0};
+    const double w = pi / 10.0, ph = w * (t - 5.0);
+    return tl::HeightCommand{2.0 - 0.5 * (1 - std::cos(ph)), -0.5 * w * std::sin(ph), -0.5 * w * w * std::cos(ph)};
+  };
+  const auto fly = [&](bool feed_forward, double* worst_z_m, double* worst_att_rad) {
+    tl::Autopilot ap(ParamsOf(s));
+    EXPECT_DOUBLE_EQ(ap.height_command().h_m, s.controller.h_d_m);
+    tl::StateVec x = tl::InitialState(s);
+    *worst_z_m = *worst_att_rad = 0.0;
+    for (long long k = 0; k < s.steps; ++k) {
+      const double t = static_cast<double>(k) * s.sim.dt_s;
+      tl::HeightCommand h = profile(t);
+      if (!feed_forward) h.rate_mps = h.acc_mps2 = 0.0;
+      ap.SetHeightCommand(h);
+      const tl::AutopilotInput in = TruthInput(s, x, k);
+      ASSERT_EQ(ap.Step(in), tl::AutopilotStatus::kOk) << k;
+      if (t >= 4.0) {
+        *worst_z_m = std::max(*worst_z_m, std::abs(x[2] - (in.deck.p_NS_N[2] - h.h_m)));
+        const tl::Vec3 att = tl::Euler(x) - in.deck.euler_rad;
+        *worst_att_rad = std::max(*worst_att_rad, std::max(std::abs(att[0]), std::abs(att[1])));
+      }
+      ASSERT_EQ(tl::Rk4Step(s.plant, s.ship, t, s.sim.dt_s, ap.output().command, &x), tl::PlantStatus::kOk) << k;
+    }
+    EXPECT_NEAR(in_height(x, s), 1.0, 0.01);
+  };
+  double z_ff = 0, att_ff = 0, z_no = 0, att_no = 0;
+  fly(true, &z_ff, &att_ff);
+  fly(false, &z_no, &att_no);
+  std::printf("height profile: worst height error %.4f m fed forward, %.4f m without; attitude %.3f deg\n", z_ff, z_no,
+              att_ff * 180 / pi);
+  EXPECT_LT(z_ff, 0.01);
+  EXPECT_LT(att_ff, 0.5 * pi / 180);
+  EXPECT_GT(z_no, 2.0 * z_ff);
 }
 
 TEST(Autopilot, RobustCarriesLateGyroSamplesToTheTickTheyAreUsedAt) {

@@ -37,7 +37,7 @@ Inputs Autopilot::ToActuators(const Vec3& abc, double dped, double tension_N) co
 }
 
 Autopilot::Autopilot(const AutopilotParams& params)
-    : params_(params), llc_(params.controller), hlc_(params.controller) {
+    : params_(params), llc_(params.controller), hlc_(params.controller), height_{params.controller.h_d_m, 0.0, 0.0} {
   if (params.hlc_every < 1 || params.llc_every < 1) {
     throw std::invalid_argument("autopilot: the HLC and LLC periods must be at least one tick");
   }
@@ -262,7 +262,7 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
     if (in.tick % params_.llc_every == 0 || out_.engaged_now) {
       const PositionReference ref =
           out_.hlc_updated ? held_.llc_ref
-                           : DeckFollowingReference(held_.x_d_m, held_.y_d_m, flown_.deck, params_.controller.h_d_m);
+                           : DeckFollowingReference(held_.x_d_m, held_.y_d_m, flown_.deck, height_);
       const Vec3 l_H = UnitFromAngles(flown_.cable.alpha_rad, flown_.cable.beta_rad);
       if (!llc_.Update(flown_.heli, ref, held_.dped, held_.tension_N, l_H, corr)) return AutopilotStatus::kLlcNonFinite;
       const LlcOutput& lo = llc_.output();
@@ -294,10 +294,16 @@ AutopilotStatus Autopilot::Step(const AutopilotInput& in) {
     }
   }
   if (nav_) a_cmd_sent_[static_cast<size_t>(in.tick % static_cast<long long>(a_cmd_sent_.size()))] = out_.a_cmd_N;
-  out_.p_d_N = DeckFollowingReference(held_.x_d_m, held_.y_d_m, out_.deck, params_.controller.h_d_m).p_N;
+  out_.p_d_N = DeckFollowingReference(held_.x_d_m, held_.y_d_m, out_.deck, height_).p_N;
   if (model_error_) SentSlot(in.tick) = current_;  // what this tick sent, for the ring's length on
   if (age_compensated) RecordSampleAges(in.tick);
   return AutopilotStatus::kOk;
+}
+
+void Autopilot::SetHeightCommand(const HeightCommand& h) {
+  height_ = h;
+  hlc_.SetHeight(h);
+  if (planner_) planner_->SetHeight(h.h_m);
 }
 
 SentCommand& Autopilot::SentSlot(long long tick) {

@@ -119,6 +119,10 @@ class Autopilot {
   // controller.robust.tension_plan: the planner (null without it).
   const TensionPlanner* tension_planner() const { return planner_ ? &*planner_ : nullptr; }
   bool measured() const { return nav_.has_value(); }
+  // The height it flies the CoM at above the anchor from the next tick (controller.h_d_m
+  // held until set): the HLC's and LLC's reference, and the height the tension plan assumes.
+  void SetHeightCommand(const HeightCommand& h);
+  const HeightCommand& height_command() const { return height_; }
   // controller.deck_predictor: its last forecast (null without it).
   const DeckForecast* deck_forecast() const { return forecast_.empty() ? nullptr : &forecast_[0]; }
   // The hover trim from its own model alone (at rest, cable straight down, preferred
@@ -181,6 +185,7 @@ class Autopilot {
   Vec2 asked_before_ = Vec2::Zero();  // the LLC's flapping at its update before
   Vec2 pq_before_ = Vec2::Zero(), pq_change_ = Vec2::Zero();  // the rates [p, q] estimated now, their change over the tick
   SentCommand current_;  // the command now held (the LLC's last, or the trim)
+  HeightCommand height_;  // the height commanded (SetHeightCommand)
   FlightState flown_;
   DeckState prev_deck_;     // the deck it flew on at the tick before (its jerk by difference)
   bool have_prev_deck_ = false;

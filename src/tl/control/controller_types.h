@@ -30,6 +30,14 @@ struct PositionReference {
   Vec3 a_N = Vec3::Zero();
 };
 
+// The height commanded of the CoM above the anchor (m), and its rate and acceleration (m/s,
+// m/s^2; positive up, away from the deck): controller.h_d_m held, or a supervisor's profile.
+struct HeightCommand {
+  double h_m = 2.0;
+  double rate_mps = 0.0;
+  double acc_mps2 = 0.0;
+};
+
 // Actuator limits of the autopilot: a, b (rad), dcol and dped (Table I units), F (N).
 struct InputLimits {
   double flap_max_rad = 0.25;    // |a|, |b| [decision]

@@ -132,7 +132,8 @@ Vec3 RequiredMoment(const HelicopterParams& m, const HlcParams& hlc,
   return I.cwiseProduct(w_dot) + w.cross(I.cwiseProduct(w));
 }
 
-HigherLevelController::HigherLevelController(const ControllerParams& params) : params_(params) {
+HigherLevelController::HigherLevelController(const ControllerParams& params)
+    : params_(params), height_{params.h_d_m, 0.0, 0.0} {
   const InputLimits& L = params.limits;
   const HlcParams& h = params.hlc;
   // Every message names the parameter by its scenario key ("section: key: what").
@@ -188,7 +189,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   c.l_H = UnitFromAngles(cable.alpha_rad, cable.beta_rad);
   c.p_NS_N = deck.p_NS_N;
   c.est = est;
-  c.ref = DeckFollowingReference(est.p_NH_N[0], est.p_NH_N[1], deck, params_.h_d_m);
+  c.ref = DeckFollowingReference(est.p_NH_N[0], est.p_NH_N[1], deck, height_);
   c.corr = h.formulation == HlcFormulation::kRobust ? corr : nullptr;
   c.v_H = h.formulation == HlcFormulation::kPaper
               ? Vec3(c.R_NH.transpose() * Vec3(0.0, 0.0, deck.v_NS_N[2]))  // E18: settled
@@ -302,7 +303,7 @@ bool HigherLevelController::Update(const HelicopterEstimate& est, const DeckStat
   out_.x_d_m = u[0];
   out_.y_d_m = u[1];
   out_.z_d_m = c.ref.p_N[2];
-  out_.llc_ref = DeckFollowingReference(u[0], u[1], deck, params_.h_d_m);
+  out_.llc_ref = DeckFollowingReference(u[0], u[1], deck, height_);
   out_.tension_N = u[2];
   out_.dped = u[3];
   out_.tau_req_H = tau_req;

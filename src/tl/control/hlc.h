@@ -70,9 +70,14 @@ class HigherLevelController {
   // The x/y hold's capture bound on or off for the next updates (the autopilot's latch).
   void SetCapturing(bool capturing) { capturing_ = capturing; }
   bool capturing() const { return capturing_; }
+  // The height for the next updates (controller.h_d_m held until set): the reference it
+  // solves on and publishes.
+  void SetHeight(const HeightCommand& h) { height_ = h; }
+  const HeightCommand& height() const { return height_; }
 
  private:
   ControllerParams params_;
+  HeightCommand height_;
   HlcOutput out_;
   bool capturing_ = false;
   Eigen::Vector4d warm_ = Eigen::Vector4d::Zero();

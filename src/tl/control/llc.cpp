@@ -42,6 +42,16 @@ PositionReference DeckFollowingReference(double x_d_m, double y_d_m, const DeckS
   return ref;
 }
 
+PositionReference DeckFollowingReference(double x_d_m, double y_d_m, const DeckState& deck, const HeightCommand& h) {
+  // A held height is the reference above, to the bit.
+  if (h.rate_mps == 0.0 && h.acc_mps2 == 0.0) return DeckFollowingReference(x_d_m, y_d_m, deck, h.h_m);
+  PositionReference ref;
+  ref.p_N = Vec3(x_d_m, y_d_m, deck.p_NS_N[2] - h.h_m);
+  ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2] - h.rate_mps);
+  ref.a_N = Vec3(0.0, 0.0, deck.a_NS_N[2] - h.acc_mps2);
+  return ref;
+}
+
 void ValidateInvertibleForceModel(const HelicopterParams& m) {
   // Each offender by name, so the message maps to the keys the user set.
   const auto list = [](std::initializer_list<std::pair<const char*, bool>> bad) {

@@ -25,6 +25,8 @@ Vec3 LlcAcceleration(const LlcParams& gains, const HelicopterEstimate& est,
 // anchor, with the anchor's vertical velocity and acceleration fed forward. The HLC's
 // moment model assumes exactly this reference, and publishes it with its solution.
 PositionReference DeckFollowingReference(double x_d_m, double y_d_m, const DeckState& deck, double h_d_m);
+// The same at a height changing as h commands: its rate and acceleration fed forward too.
+PositionReference DeckFollowingReference(double x_d_m, double y_d_m, const DeckState& deck, const HeightCommand& h);
 
 // Checks that the controller's model can be inverted by LlcInversion: m > 0 and the
 // force input matrix J (Xa, Yb, Zcol on its diagonal) invertible, all finite. Throws

@@ -84,6 +84,8 @@ class TensionPlanner {
   // The planned tension at tick (N); NaN before the first plan or past its horizon.
   double TensionAt(long long tick) const;
   bool planned() const { return planned_; }
+  // The height the next plans assume over their horizon (controller.h_d_m until set; m).
+  void SetHeight(double h_d_m) { params_.h_d_m = h_d_m; }
   // The relative state (x, y, x', y') the last plan predicts at the end of its knot k
   // (m, m/s in N; linearised about its rollout), and its knot's length (ticks).
   const Eigen::Vector4d& predicted(int k) const { return pred_[static_cast<size_t>(k)]; }
