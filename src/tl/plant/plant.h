@@ -142,7 +142,10 @@ double AppliedTension(const PlantParams& params, const StateVec& x, const Mat3& 
 // out (may be null) receives what the plant applied at the end of the step. On a non-ok
 // status x and e are left unchanged. first_step_s: Dormand-Prince's first step to try
 // (0: dt / substeps), as out->next_step_s of the tick before proposes it. v_wind_N: the
-// wind held over the step (m/s, N).
+// wind held over the step (m/s, N). With plant.contact, each stage sees the deck's whole
+// surface at its time, the skids' stick anchors slip between sub-steps (SlipStickAnchors;
+// after each accepted Dormand-Prince step), and out counts the steps that began clear of
+// the deck and ended touching (touches, with the first one's start).
 inline constexpr int kMaxWinchSwitches = 8;
 PlantStatus TruthRk4Step(const PlantParams& params, const DeckMotionParams& deck, double t_s, double dt_s,
                          const Inputs& u, StateVec* x, ExtraVec* e, PlantOutputs* out = nullptr,
