@@ -35,16 +35,11 @@ Vec3 LlcAcceleration(const LlcParams& g, const HelicopterEstimate& est,
 }
 
 PositionReference DeckFollowingReference(double x_d_m, double y_d_m, const DeckState& deck, double h_d_m) {
-  PositionReference ref;
-  ref.p_N = Vec3(x_d_m, y_d_m, deck.p_NS_N[2] - h_d_m);
-  ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2]);
-  ref.a_N = Vec3(0.0, 0.0, deck.a_NS_N[2]);
-  return ref;
+  return DeckFollowingReference(x_d_m, y_d_m, deck, HeightCommand{h_d_m, 0.0, 0.0});
 }
 
 PositionReference DeckFollowingReference(double x_d_m, double y_d_m, const DeckState& deck, const HeightCommand& h) {
-  // A held height is the reference above, to the bit.
-  if (h.rate_mps == 0.0 && h.acc_mps2 == 0.0) return DeckFollowingReference(x_d_m, y_d_m, deck, h.h_m);
+  // A held height (rate and acceleration +0) gives the deck's own rates to the bit: v - 0 = v.
   PositionReference ref;
   ref.p_N = Vec3(x_d_m, y_d_m, deck.p_NS_N[2] - h.h_m);
   ref.v_N = Vec3(0.0, 0.0, deck.v_NS_N[2] - h.rate_mps);

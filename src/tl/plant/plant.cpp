@@ -530,9 +530,10 @@ PlantStatus TruthDopri5Step(const PlantParams& params, const Surroundings& env, 
   TruthPoint *p0 = &points[0], *p1 = &points[1];
   p0->x = *x;
   p0->e = *e;
-  if ((s = Evaluate(params, u, AnchorAt(env, t), {}, p0)) != PlantStatus::kOk) return s;
+  const AnchorAt start(env, t);
+  if ((s = Evaluate(params, u, start, {}, p0)) != PlantStatus::kOk) return s;
   WinchRegime regime = rope ? p0->winch.state_regime : WinchRegime{};
-  if (env.contact && (s = SlipAnchors(params, u, AnchorAt(env, t), regime, p0)) != PlantStatus::kOk) return s;
+  if ((s = SlipAnchors(params, u, start, regime, p0)) != PlantStatus::kOk) return s;
   // The error's weights: the drum's speed counts as the cable speed it makes (r w, m/s),
   // like the helicopter's velocity; every other state in its own unit.
   ExtraVec e_weight = ExtraVec::Ones();

@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tl/plant/contact.h"
+
 namespace tl {
 
 TouchScore ScoreTouch(const StateVec& x, const DeckState& deck) {
-  // The deck's frame, and its material point's velocity under the CoM.
-  const EulerTrig deck_trig(deck.euler_rad);
-  const Mat3 R_NS = RotationFromEuler(deck_trig);
-  const Vec3 w_NS_N = R_NS * (EulerRateMatrixInverse(deck_trig) * deck.euler_rate_radps);
-  const Vec3 n_N = R_NS.col(2);  // into the deck
-  const Vec3 r_N = PosN(x) - deck.p_NS_N;
-  const Vec3 v_rel_N = RotationFromEuler(Euler(x)) * VelH(x) - (deck.v_NS_N + w_NS_N.cross(r_N));
+  // The deck's plane, and its material point's velocity under the CoM.
+  const DeckSurface s = DeckSurfaceOf(deck);
+  const Vec3 n_N = s.R_NS.col(2);  // into the deck
+  const Vec3 r_N = PosN(x) - s.p_NS_N;
+  const Vec3 v_rel_N = RotationFromEuler(Euler(x)) * VelH(x) - (s.v_NS_N + s.w_NS_N.cross(r_N));
   // Along the normal and in the plane.
   TouchScore t;
   t.sink_rate_mps = n_N.dot(v_rel_N);
